@@ -1,0 +1,24 @@
+# RadGather Core: plain C++, no VTK.
+# CGAL-heavy code lives in Meshing.cpp alone (the build runs on 2 cores).
+set(RG_CORE_SOURCES
+  SceneIO.cpp
+  Meshing.cpp
+  RayScene.cpp
+  FormFactor.cpp
+  Radiosity.cpp
+  VtpWriter.cpp
+  Stats.cpp
+)
+foreach(_opt Sampling.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_opt})
+    list(APPEND RG_CORE_SOURCES ${_opt})
+  endif()
+endforeach()
+
+add_library(RadGatherCore STATIC ${RG_CORE_SOURCES})
+target_include_directories(RadGatherCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(RadGatherCore
+  PUBLIC glm::glm TBB::tbb Threads::Threads
+  PRIVATE embree CGAL::CGAL tinyobjloader::tinyobjloader_double nlohmann_json::nlohmann_json
+          OpenEXR::OpenEXR PNG::PNG)
+target_compile_options(RadGatherCore PRIVATE -Wall -Wextra -Wno-unused-parameter)

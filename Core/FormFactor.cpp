@@ -1,0 +1,135 @@
+#include "FormFactor.h"
+#include <algorithm>
+
+namespace rg {
+
+namespace {
+// Clip polygon (up to 4 vertices, so at most 5 after one plane) to {q : dot(q - x, n) >= 0}.
+int clipToHalfSpace(const Polygon& p, const Vec3& x, const Vec3& n, Vec3* out) {
+  int m = 0;
+  for (int i = 0; i < p.n; ++i) {
+    const Vec3& a = p.v[i];
+    const Vec3& b = p.v[(i + 1) % p.n];
+    double da = glm::dot(a - x, n), db = glm::dot(b - x, n);
+    if (da >= 0) out[m++] = a;
+    if ((da >= 0) != (db >= 0)) {
+      double t = da / (da - db);
+      out[m++] = a + t * (b - a);
+    }
+  }
+  return m;
+}
+} // namespace
+
+double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p) {
+  const Vec3 np = p.normal();
+  // One-sided polygon: x must lie strictly in front of it.
+  if (!(glm::dot(x - p.v[0], np) > 0)) return 0.0;
+  Vec3 q[6];
+  int m = clipToHalfSpace(p, x, nx, q);
+  if (m < 3) return 0.0;
+  // Lambert: F = (1/2pi) * sum_k gamma_k * (n_x . c_k), c_k the unit normal of the plane
+  // through x and edge k, gamma_k the angle the edge subtends at x.
+  double sum = 0;
+  for (int k = 0; k < m; ++k) {
+    Vec3 a = q[k] - x, b = q[(k + 1) % m] - x;
+    Vec3 c = glm::cross(a, b);
+    double cl = glm::length(c);
+    if (!(cl > 0)) continue;  // edge collinear with x: contributes nothing
+    double gamma = std::atan2(cl, glm::dot(a, b));
+    sum += gamma * glm::dot(nx, c) / cl;
+  }
+  // Vertices CCW around np with x in front give a negative sum with this orientation.
+  double f = -sum / (2.0 * M_PI);
+  return std::clamp(f, 0.0, 1.0);
+}
+
+namespace {
+struct GL { double x[8], w[8]; };
+// Gauss-Legendre nodes and weights on [0,1], computed by Newton iteration (double).
+const GL& gaussLegendre(int n) {
+  static GL tables[9];
+  static bool init = [] {
+    for (int m = 1; m <= 8; ++m) {
+      for (int i = 0; i < m; ++i) {
+        double z = std::cos(M_PI * (i + 0.75) / (m + 0.5)), pp = 0;
+        for (int it = 0; it < 100; ++it) {
+          double p1 = 1, p2 = 0;
+          for (int j = 1; j <= m; ++j) {
+            double p3 = p2;
+            p2 = p1;
+            p1 = ((2.0 * j - 1) * z * p2 - (j - 1.0) * p3) / j;
+          }
+          pp = m * (z * p1 - p2) / (z * z - 1);
+          double dz = p1 / pp;
+          z -= dz;
+          if (std::abs(dz) < 1e-16) break;
+        }
+        tables[m].x[i] = 0.5 * (1 - z);
+        tables[m].w[i] = 1.0 / ((1 - z * z) * pp * pp);  // = 2/((1-z^2)p'^2) / 2
+      }
+    }
+    return true;
+  }();
+  (void)init;
+  return tables[std::clamp(n, 1, 8)];
+}
+} // namespace
+
+void gaussPoints(const Polygon& p, int order, std::vector<QuadPoint>& out) {
+  out.clear();
+  const GL& g = gaussLegendre(order);
+  const int n = std::clamp(order, 1, 8);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      double u = g.x[i], v = g.x[j], w = g.w[i] * g.w[j];
+      if (p.n == 4) {
+        Vec3 pt = (1 - u) * (1 - v) * p.v[0] + u * (1 - v) * p.v[1] + u * v * p.v[2] + (1 - u) * v * p.v[3];
+        Vec3 du = (1 - v) * (p.v[1] - p.v[0]) + v * (p.v[2] - p.v[3]);
+        Vec3 dv = (1 - u) * (p.v[3] - p.v[0]) + u * (p.v[2] - p.v[1]);
+        out.push_back({pt, w * glm::length(glm::cross(du, dv))});
+      } else {
+        // Duffy: (u,v) -> barycentric (u, v(1-u)); Jacobian (1-u) * 2A.
+        Vec3 e1 = p.v[1] - p.v[0], e2 = p.v[2] - p.v[0];
+        Vec3 pt = p.v[0] + u * e1 + v * (1 - u) * e2;
+        out.push_back({pt, w * (1 - u) * glm::length(glm::cross(e1, e2))});
+      }
+    }
+}
+
+double formFactorPolygonPolygon(const Polygon& r, const Polygon& s, int order, double& fmin,
+                                double& fmax) {
+  thread_local std::vector<QuadPoint> pts;
+  gaussPoints(r, order, pts);
+  const Vec3 nr = r.normal();
+  double sum = 0, wsum = 0;
+  fmin = HUGE_VAL;
+  fmax = 0;
+  for (const auto& q : pts) {
+    double f = formFactorPointPolygon(q.p, nr, s);
+    fmin = std::min(fmin, f);
+    fmax = std::max(fmax, f);
+    sum += q.w * f;
+    wsum += q.w;
+  }
+  if (pts.empty()) fmin = 0;
+  return wsum > 0 ? sum / wsum : 0.0;
+}
+
+double formFactorPolygonPolygon(const Polygon& r, const Polygon& s, int order) {
+  double a, b;
+  return formFactorPolygonPolygon(r, s, order, a, b);
+}
+
+bool mayFaceEachOther(const Polygon& a, const Vec3& na, const Polygon& b, const Vec3& nb) {
+  auto anyInFront = [](const Polygon& p, const Vec3& o, const Vec3& n) {
+    double scale = 0;
+    for (int k = 0; k < p.n; ++k) scale = std::max(scale, glm::length(p.v[k] - o));
+    for (int k = 0; k < p.n; ++k)
+      if (glm::dot(p.v[k] - o, n) > 1e-12 * scale) return true;
+    return false;
+  };
+  return anyInFront(b, a.v[0], na) && anyInFront(a, b.v[0], nb);
+}
+
+} // namespace rg

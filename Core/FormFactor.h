@@ -1,0 +1,32 @@
+#pragma once
+// Form factors in double precision.
+//  - point to polygon: Lambert's contour formula, exact for a fully visible polygon, after
+//    clipping the polygon to the half-space in front of the receiving point;
+//  - polygon to polygon: Gauss-Legendre quadrature of the point form factor over the receiver.
+#include "Geometry.h"
+#include <vector>
+
+namespace rg {
+
+/// F(dA_x -> P) = (1/pi) * integral over P of cos(theta_x) cos(theta_y) / r^2 dA, unoccluded.
+/// One-sided: 0 if x is behind P's plane; the part of P behind x's tangent plane is clipped.
+double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p);
+
+/// Quadrature point on a polygon with its weight (the weights sum to the polygon's area).
+struct QuadPoint { Vec3 p; double w; };
+/// Tensor Gauss-Legendre rule with `order` points per dimension (order in 1..8): bilinear
+/// map for quads, Duffy's collapsed square for triangles.
+void gaussPoints(const Polygon& p, int order, std::vector<QuadPoint>& out);
+
+/// F(A_r -> A_s) = (1/A_r) integral over A_r of F(dA_x -> A_s) dA_x, unoccluded.
+double formFactorPolygonPolygon(const Polygon& receiver, const Polygon& source, int order);
+/// The same, also returning the smallest and largest point form factor over the quadrature
+/// points: their spread estimates how much the irradiance from source varies over receiver.
+double formFactorPolygonPolygon(const Polygon& receiver, const Polygon& source, int order,
+                                double& fmin, double& fmax);
+
+/// Can any point of b be seen from the front of a's plane and vice versa (a cheap,
+/// conservative test on the vertices)?
+bool mayFaceEachOther(const Polygon& a, const Vec3& na, const Polygon& b, const Vec3& nb);
+
+} // namespace rg

@@ -1,0 +1,45 @@
+#pragma once
+// Patch meshing: input polygons of any shape become planar triangles and convex quads.
+#include "Geometry.h"
+#include "Scene.h"
+#include <vector>
+
+namespace rg {
+
+struct Patch {
+  Polygon poly;       ///< planar triangle or convex quad, CCW around its normal
+  Vec3 normal;        ///< unit normal (the emitting / reflecting side)
+  double area = 0;
+  int material = 0;   ///< index into PatchMesh::materials
+  int sourceFace = 0; ///< index of the input face it came from
+};
+
+struct MeshOptions {
+  /// Longest allowed patch edge in scene units; 0 keeps the input polygons as they are.
+  double maxEdge = 0;
+};
+
+struct MeshReport {
+  int inputFaces = 0;
+  int droppedDegenerate = 0;   ///< zero-area, collinear or too few distinct vertices
+  int droppedSelfIntersecting = 0;
+  int triangulated = 0;        ///< faces split into triangles (non-convex, non-planar, or > 4 vertices)
+  int patches = 0, triangles = 0, quads = 0;
+};
+
+struct PatchMesh {
+  std::vector<Patch> patches;
+  std::vector<Material> materials;
+  MeshReport report;
+  Bounds bounds;
+  double totalArea() const {
+    double a = 0;
+    for (const auto& p : patches) a += p.area;
+    return a;
+  }
+};
+
+/// Turn the scene's faces into patches. Throws rg::Error if no valid patch remains.
+PatchMesh meshScene(const Scene& scene, const MeshOptions& opt = {});
+
+} // namespace rg

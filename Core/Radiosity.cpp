@@ -1,0 +1,357 @@
+#include "Radiosity.h"
+#include "Error.h"
+#include "FormFactor.h"
+#include "RayScene.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+namespace rg {
+
+const char* visClassName(VisClass c) {
+  switch (c) {
+    case VisClass::Full: return "full";
+    case VisClass::Partial: return "partial";
+    default: return "occluded";
+  }
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// splitmix64: a counter-based stream per link, so results do not depend on thread scheduling.
+struct LinkRng {
+  uint64_t s;
+  LinkRng(uint64_t seed, uint64_t a, uint64_t b) : s(seed) {
+    s = mix(s ^ mix(a + 0x9E3779B97F4A7C15ull)) ^ mix(b + 0xD1B54A32D192ED03ull);
+  }
+  static uint64_t mix(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  uint64_t next() { return mix(s += 0x9E3779B97F4A7C15ull); }
+  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+};
+
+constexpr size_t kMaxElements = 20'000'000;
+} // namespace
+
+RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
+    : mesh_(mesh), opt_(std::move(opt)) {
+  if (mesh.patches.empty()) throw Error("radiosity: the mesh has no patches");
+  if (!(opt_.eps > 0) || !std::isfinite(opt_.eps)) throw Error("radiosity: eps must be > 0");
+  if (!(opt_.minAreaRel >= 0)) throw Error("radiosity: minimum area must be >= 0");
+  if (opt_.visRays < 1 || opt_.visRays > 255) throw Error("radiosity: visibility rays must be in 1..255");
+  if (opt_.quadOrder < 1 || opt_.quadOrder > 8) throw Error("radiosity: quadrature order must be in 1..8");
+  if (!(opt_.tolerance > 0)) throw Error("radiosity: tolerance must be > 0");
+
+  std::vector<Polygon> polys;
+  polys.reserve(mesh.patches.size());
+  elements_.reserve(mesh.patches.size() * 4);
+  double totalArea = 0;
+  for (size_t i = 0; i < mesh.patches.size(); ++i) {
+    const Patch& p = mesh.patches[i];
+    polys.push_back(p.poly);
+    Element e;
+    e.poly = p.poly;
+    e.normal = p.normal;
+    e.area = p.area;
+    e.patch = static_cast<int>(i);
+    const Material& m = mesh.materials.at(p.material);
+    e.rho = m.reflectance;
+    e.Le = m.emission;
+    e.L = m.emission;
+    elements_.push_back(e);
+    totalArea += p.area;
+    stats_.emittedPower += M_PI * m.emission.sum() * p.area;
+    threshold_ += M_PI * m.emission.maxc() * p.area;
+  }
+  stats_.hasEmitter = stats_.emittedPower > 0;
+  stats_.patches = static_cast<int>(mesh.patches.size());
+  threshold_ *= opt_.eps;
+  minArea_ = opt_.minAreaRel * totalArea;
+  rays_ = std::make_unique<RayScene>(polys);
+}
+
+RadiositySolver::~RadiositySolver() = default;
+
+bool RadiositySolver::report(double f, const char* phase) {
+  if (opt_.progress && !opt_.progress(std::clamp(f, 0.0, 1.0), phase)) return false;
+  return true;
+}
+
+void RadiositySolver::evaluateLink(Link& l) const {
+  const Element& r = elements_[l.receiver];
+  const Element& s = elements_[l.source];
+  double fmin, fmax;
+  l.F = formFactorPolygonPolygon(r.poly, s.poly, opt_.quadOrder, fmin, fmax);
+  l.Fspread = static_cast<float>(fmax - fmin);
+  if (!(l.F > 0)) { l.F = 0; l.vis = 0; l.cls = VisClass::Occluded; l.rays = 0; return; }
+  if (l.cls == VisClass::Full && l.rays == 0) { l.vis = 1; return; }  // inherited from parent
+  const int k = std::max(1, int(std::lround(std::sqrt(double(opt_.visRays)))));
+  const int n = k * k;
+  LinkRng rng(opt_.seed, uint64_t(l.receiver), uint64_t(l.source));
+  int perm[256];
+  std::iota(perm, perm + n, 0);
+  for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % uint64_t(i + 1)]);
+  double wsum = 0, wvis = 0;
+  int contrib = 0, seen = 0;
+  for (int i = 0; i < n; ++i) {
+    const int ri = i, si = perm[i];
+    Vec3 x = r.poly.sampleUniform((ri % k + rng.uniform()) / k, (ri / k + rng.uniform()) / k);
+    Vec3 y = s.poly.sampleUniform((si % k + rng.uniform()) / k, (si / k + rng.uniform()) / k);
+    Vec3 d = y - x;
+    double d2 = glm::dot(d, d);
+    if (!(d2 > 0)) continue;
+    double cx = glm::dot(d, r.normal), cy = -glm::dot(d, s.normal);
+    if (cx <= 0 || cy <= 0) continue;
+    double w = cx * cy / (d2 * d2);
+    ++contrib;
+    wsum += w;
+    if (rays_->visible(x, r.normal, y, s.normal)) { wvis += w; ++seen; }
+  }
+  l.rays = static_cast<uint8_t>(n);
+  if (contrib == 0) {
+    // The random pairs all missed the mutually visible part: fall back to the centroids.
+    Vec3 x = r.poly.centroid(), y = s.poly.centroid();
+    bool v = rays_->visible(x, r.normal, y, s.normal);
+    l.vis = v ? 1.0f : 0.0f;
+    l.cls = v ? VisClass::Partial : VisClass::Occluded;
+    return;
+  }
+  l.vis = static_cast<float>(wvis / wsum);
+  l.cls = seen == contrib ? VisClass::Full : (seen == 0 ? VisClass::Occluded : VisClass::Partial);
+}
+
+void RadiositySolver::evaluate(std::vector<Link>& links) {
+  stats_.formFactors += links.size();
+  const size_t grain = 256;
+  const size_t nchunks = (links.size() + grain - 1) / grain;
+  std::atomic<size_t> done{0};
+  tbb::parallel_for(size_t(0), nchunks, [&](size_t c) {
+    size_t b = c * grain, e = std::min(links.size(), b + grain);
+    for (size_t i = b; i < e; ++i) evaluateLink(links[i]);
+    done.fetch_add(e - b, std::memory_order_relaxed);
+  });
+}
+
+void RadiositySolver::buildInitialLinks() {
+  const int n = static_cast<int>(mesh_.patches.size());
+  std::vector<Link> cand;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const Element& a = elements_[i];
+      const Element& b = elements_[j];
+      if (!mayFaceEachOther(a.poly, a.normal, b.poly, b.normal)) continue;
+      Link l;
+      l.receiver = i;
+      l.source = j;
+      l.cls = VisClass::Partial;
+      cand.push_back(l);
+    }
+    if (!report(0.5 * double(i + 1) / n, "initial links")) throw Error("radiosity: aborted");
+  }
+  evaluate(cand);
+  links_.clear();
+  for (auto& l : cand) {
+    if (l.cls == VisClass::Occluded) { stats_.linksOccludedDropped++; continue; }
+    links_.push_back(l);
+  }
+  stats_.shadowRays = rays_->counters().shadow.load();
+}
+
+void RadiositySolver::subdivide(int e) {
+  if (elements_[e].firstChild >= 0) return;
+  if (elements_.size() + 4 > kMaxElements)
+    throw Error("radiosity: more than " + std::to_string(kMaxElements) +
+                " elements; raise eps or the minimum area");
+  const Element parent = elements_[e];  // copy: push_back may reallocate
+  const Polygon& p = parent.poly;
+  Polygon c[4];
+  if (p.n == 4) {
+    auto at = [&](double u, double v) {
+      return (1 - u) * (1 - v) * p.v[0] + u * (1 - v) * p.v[1] + u * v * p.v[2] + (1 - u) * v * p.v[3];
+    };
+    const double us[2] = {0, 0.5};
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        double u0 = us[i], v0 = us[j];
+        Polygon& q = c[j * 2 + i];
+        q.n = 4;
+        q.v = {at(u0, v0), at(u0 + 0.5, v0), at(u0 + 0.5, v0 + 0.5), at(u0, v0 + 0.5)};
+      }
+  } else {
+    Vec3 m01 = 0.5 * (p.v[0] + p.v[1]), m12 = 0.5 * (p.v[1] + p.v[2]), m20 = 0.5 * (p.v[2] + p.v[0]);
+    Vec3 tris[4][3] = {{p.v[0], m01, m20}, {m01, p.v[1], m12}, {m20, m12, p.v[2]}, {m01, m12, m20}};
+    for (int k = 0; k < 4; ++k) {
+      c[k].n = 3;
+      c[k].v[0] = tris[k][0]; c[k].v[1] = tris[k][1]; c[k].v[2] = tris[k][2];
+    }
+  }
+  const int first = static_cast<int>(elements_.size());
+  for (int k = 0; k < 4; ++k) {
+    Element ch;
+    ch.poly = c[k];
+    ch.normal = parent.normal;
+    ch.area = c[k].area();
+    ch.patch = parent.patch;
+    ch.parent = e;
+    ch.level = parent.level + 1;
+    ch.rho = parent.rho;
+    ch.Le = parent.Le;
+    ch.L = parent.L;
+    elements_.push_back(ch);
+  }
+  elements_[e].firstChild = first;
+}
+
+void RadiositySolver::refinePass(bool& changed) {
+  changed = false;
+  std::vector<Link> keep;
+  keep.reserve(links_.size());
+  std::vector<Link> work = std::move(links_);
+  links_.clear();
+  size_t created = 0;
+  while (!work.empty()) {
+    std::vector<Link> pending;
+    for (const Link& l : work) {
+      if (l.cls == VisClass::Occluded || !(l.F > 0)) { stats_.linksOccludedDropped++; continue; }
+      const Element& r = elements_[l.receiver];
+      const Element& s = elements_[l.source];
+      const double dF = opt_.oracle == RadiosityOptions::Oracle::BFA || l.cls != VisClass::Full
+                            ? l.F : double(l.Fspread);
+      const double oracle = M_PI * s.L.maxc() * dF * r.area;
+      int split = -1;
+      if (oracle > threshold_) {
+        const bool rOk = r.area * 0.25 >= minArea_, sOk = s.area * 0.25 >= minArea_;
+        if (rOk && (r.area >= s.area || !sOk)) split = l.receiver;
+        else if (sOk) split = l.source;
+      }
+      if (split < 0) { keep.push_back(l); continue; }
+      subdivide(split);
+      changed = true;
+      const int first = elements_[split].firstChild;
+      for (int k = 0; k < 4; ++k) {
+        Link c;
+        c.receiver = split == l.receiver ? first + k : l.receiver;
+        c.source = split == l.source ? first + k : l.source;
+        // A pair found fully visible stays so for its sub-pairs; others are tested again.
+        c.cls = l.cls == VisClass::Full ? VisClass::Full : VisClass::Partial;
+        c.rays = 0;
+        pending.push_back(c);
+      }
+    }
+    created += pending.size();
+    evaluate(pending);
+    work = std::move(pending);
+    if (!report(0.5 + 0.5 * std::min(1.0, double(keep.size()) / (keep.size() + work.size() + 1)), "refine"))
+      throw Error("radiosity: aborted");
+  }
+  links_ = std::move(keep);
+  stats_.shadowRays = rays_->counters().shadow.load();
+}
+
+void RadiositySolver::buildCSR() {
+  std::stable_sort(links_.begin(), links_.end(),
+                   [](const Link& a, const Link& b) { return a.receiver < b.receiver; });
+  linkOffset_.assign(elements_.size() + 1, 0);
+  for (const Link& l : links_) linkOffset_[l.receiver + 1]++;
+  for (size_t i = 0; i < elements_.size(); ++i) linkOffset_[i + 1] += linkOffset_[i];
+}
+
+RGB RadiositySolver::pushPull(int e, const RGB& down) {
+  Element& el = elements_[e];
+  RGB in = down + el.Lin;
+  if (el.isLeaf()) {
+    el.L = el.Le + el.rho * in;
+    return el.L;
+  }
+  RGB sum(0.0);
+  for (int k = 0; k < 4; ++k) {
+    const int c = el.firstChild + k;
+    RGB lc = pushPull(c, in);
+    sum += lc * (elements_[c].area / el.area);
+  }
+  el.L = sum;
+  return sum;
+}
+
+double RadiositySolver::sweep() {
+  const int ne = static_cast<int>(elements_.size());
+  tbb::parallel_for(0, ne, [&](int e) {
+    RGB g(0.0);
+    for (int i = linkOffset_[e]; i < linkOffset_[e + 1]; ++i) {
+      const Link& l = links_[i];
+      g += elements_[l.source].L * l.transport();
+    }
+    elements_[e].Lin = g;
+  });
+  tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0)); });
+  double P = 0;
+  for (int p = 0; p < stats_.patches; ++p) P += M_PI * elements_[p].L.sum() * elements_[p].area;
+  double rel = P > 0 ? std::abs(P - stats_.totalPower) / P : 0.0;
+  stats_.totalPower = P;
+  return rel;
+}
+
+void RadiositySolver::solveSystem() {
+  buildCSR();
+  for (int it = 0; it < opt_.maxIterations; ++it) {
+    double rel = sweep();
+    stats_.iterations++;
+    stats_.lastRelChange = rel;
+    if (rel < opt_.tolerance) { stats_.converged = true; return; }
+  }
+  stats_.converged = false;
+}
+
+void RadiositySolver::solve() {
+  tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    auto t0 = Clock::now();
+    auto t = Clock::now();
+    buildInitialLinks();
+    stats_.timeInitialLinks = since(t);
+    t = Clock::now();
+    stats_.totalPower = 0;
+    solveSystem();
+    stats_.timeSolve += since(t);
+    for (int pass = 0; pass < opt_.maxRefinePasses; ++pass) {
+      bool changed = false;
+      t = Clock::now();
+      refinePass(changed);
+      stats_.timeRefine += since(t);
+      stats_.refinePasses++;
+      if (!changed) break;
+      t = Clock::now();
+      solveSystem();
+      stats_.timeSolve += since(t);
+    }
+    buildCSR();
+    stats_.timeTotal = since(t0);
+  });
+  report(1.0, "done");
+  stats_.elements = static_cast<int>(elements_.size());
+  stats_.links = static_cast<int>(links_.size());
+  stats_.leaves = 0;
+  stats_.maxLevel = 0;
+  for (const auto& e : elements_) {
+    if (e.isLeaf()) stats_.leaves++;
+    stats_.maxLevel = std::max(stats_.maxLevel, e.level);
+  }
+  stats_.linksFull = stats_.linksPartial = 0;
+  for (const auto& l : links_) (l.cls == VisClass::Full ? stats_.linksFull : stats_.linksPartial)++;
+  stats_.linkStoreBytes = double(links_.capacity() * sizeof(Link) + linkOffset_.capacity() * sizeof(int));
+  stats_.elementStoreBytes = double(elements_.capacity() * sizeof(Element));
+  stats_.shadowRays = rays_->counters().shadow.load();
+}
+
+} // namespace rg

@@ -1,0 +1,126 @@
+#pragma once
+// Hierarchical radiosity (Hanrahan, Salzman, Aupperle 1991): an element quadtree per patch,
+// links carrying form factor, visibility and visibility class, brightness-weighted refinement,
+// gather + push-pull iterated to convergence. All radiometric state is radiance
+// [W m^-2 sr^-1] per RGB channel; radiosity is pi times it.
+#include "Geometry.h"
+#include "Meshing.h"
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rg {
+
+class RayScene;
+
+enum class VisClass : uint8_t { Full = 0, Partial = 1, Occluded = 2 };
+const char* visClassName(VisClass c);
+
+struct Element {
+  Polygon poly;
+  Vec3 normal{0.0};
+  double area = 0;
+  int patch = -1;      ///< patch it belongs to
+  int parent = -1;     ///< -1 for a patch (level 0)
+  int firstChild = -1; ///< 4 children at firstChild..firstChild+3, or -1 for a leaf
+  int level = 0;
+  RGB rho;             ///< reflectance
+  RGB Le;              ///< emitted radiance
+  RGB L;               ///< radiance of the current solution (leaf: own; inner: area average)
+  RGB Lin;             ///< irradiance gathered over this element's own links, /pi (radiance units)
+  bool isLeaf() const { return firstChild < 0; }
+};
+
+/// A link carries light from `source` to `receiver`:  Lin_receiver += F * vis * L_source,
+/// where F = F(receiver -> source) is the unoccluded form factor.
+struct Link {
+  int32_t receiver = -1;
+  int32_t source = -1;
+  double F = 0;        ///< unoccluded form factor receiver -> source
+  float Fspread = 0;   ///< max - min of the point form factor over the receiver's quadrature points
+  float vis = 0;       ///< visibility estimate in [0,1] (geometry-weighted fraction of rays)
+  VisClass cls = VisClass::Occluded;
+  uint8_t rays = 0;    ///< shadow rays cast for it (0 if the class was inherited)
+  double transport() const { return F * double(vis); }
+};
+
+struct RadiosityOptions {
+  /// Refine a link when its error estimate pi*max_c(L_source)*A_receiver*dF exceeds eps times
+  /// the total emitted power (so eps is scale-free). With Oracle::BFA, dF = F (Hanrahan et al.'s
+  /// brightness-weighted F*B*A); with Oracle::Spread, dF is the spread of the point form factor
+  /// over the receiver for fully visible links and F for partly visible ones.
+  double eps = 2e-4;
+  enum class Oracle { BFA, Spread } oracle = Oracle::BFA;
+  /// Smallest element area, relative to the total scene area.
+  double minAreaRel = 1e-5;
+  int visRays = 16;        ///< shadow rays per link: a k x k stratified pattern (k = sqrt)
+  int quadOrder = 3;       ///< Gauss points per dimension on the receiver, for F
+  double tolerance = 1e-5; ///< stop when the relative change of total power is below this
+  int maxIterations = 200; ///< gather + push-pull sweeps per solve
+  int maxRefinePasses = 10;
+  uint64_t seed = 1;
+  int threads = 0;         ///< 0: all cores
+  /// Progress callback, fraction in [0,1] and a phase name; return false to abort.
+  std::function<bool(double, const char*)> progress;
+};
+
+struct RadiosityStats {
+  int patches = 0, elements = 0, leaves = 0, links = 0, maxLevel = 0;
+  int linksFull = 0, linksPartial = 0, linksOccludedDropped = 0;
+  int iterations = 0, refinePasses = 0;
+  uint64_t shadowRays = 0, formFactors = 0;
+  double linkStoreBytes = 0, elementStoreBytes = 0;
+  double emittedPower = 0;     ///< sum over patches of pi*Le*A (sum of channels) [W]
+  double totalPower = 0;       ///< sum over leaves of pi*L*A (sum of channels)
+  double lastRelChange = 0;
+  bool converged = false;
+  bool hasEmitter = false;
+  double timeInitialLinks = 0, timeRefine = 0, timeSolve = 0, timeTotal = 0;
+};
+
+class RadiositySolver {
+public:
+  RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt);
+  ~RadiositySolver();
+
+  /// Link, refine and solve to convergence. Throws rg::Error if aborted.
+  void solve();
+
+  const std::vector<Element>& elements() const { return elements_; }
+  const std::vector<Link>& links() const { return links_; }
+  /// Links whose receiver is element e (CSR, valid after solve()).
+  std::pair<const Link*, const Link*> linksOf(int e) const {
+    return {links_.data() + linkOffset_[e], links_.data() + linkOffset_[e + 1]};
+  }
+  const RadiosityStats& stats() const { return stats_; }
+  const RayScene& rayScene() const { return *rays_; }
+  const RadiosityOptions& options() const { return opt_; }
+
+  /// One gather + push-pull sweep over the current links (exposed for tests).
+  double sweep();
+
+private:
+  void buildInitialLinks();
+  void refinePass(bool& changed);
+  void evaluate(std::vector<Link>& links);
+  void evaluateLink(Link& l) const;
+  void subdivide(int e);
+  RGB pushPull(int e, const RGB& down);
+  void buildCSR();
+  void solveSystem();
+  bool report(double f, const char* phase);
+
+  const PatchMesh& mesh_;
+  RadiosityOptions opt_;
+  std::unique_ptr<RayScene> rays_;
+  std::vector<Element> elements_;
+  std::vector<Link> links_;
+  std::vector<int> linkOffset_;
+  RadiosityStats stats_;
+  double minArea_ = 0;
+  double threshold_ = 0;
+};
+
+} // namespace rg

@@ -1,0 +1,60 @@
+#pragma once
+// Embree scene over all patches, with closest-hit and occlusion queries in double at the
+// interface. The scene is translated to its bounding-box centre before it goes to Embree
+// (float), and every ray offset is proportional to the scene size, so self-intersection is
+// avoided at any scale and position.
+#include "Geometry.h"
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace rg {
+
+struct RayCounters {
+  std::atomic<uint64_t> closest{0};
+  std::atomic<uint64_t> shadow{0};
+};
+
+class RayScene {
+public:
+  /// Each polygon becomes one (triangle) or two (quad) Embree triangles; hits report the
+  /// polygon index.
+  explicit RayScene(const std::vector<Polygon>& polygons);
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  struct Hit {
+    int prim = -1;   ///< polygon index, -1 for a miss
+    double t = 0;    ///< distance along the (unit) direction
+    Vec3 p{0.0};     ///< hit point
+  };
+
+  /// Closest hit along a unit direction d from o, for t in (0, tmax).
+  Hit intersect(const Vec3& o, const Vec3& d, double tmax = HUGE_VAL) const;
+  /// Is anything hit along the unit direction d from o for t in (0, tmax)?
+  bool occluded(const Vec3& o, const Vec3& d, double tmax) const;
+
+  /// Shadow ray between surface points x (normal nx) and y (normal ny): both ends are moved
+  /// off their surfaces by offset() along the normals, towards each other.
+  bool visible(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny) const;
+  /// A ray leaving surface point x (normal n) in direction d: its offset origin.
+  Vec3 spawn(const Vec3& x, const Vec3& n, const Vec3& d) const {
+    return x + (glm::dot(d, n) >= 0 ? offset_ : -offset_) * n;
+  }
+
+  double offset() const { return offset_; }
+  const Bounds& bounds() const { return bounds_; }
+  RayCounters& counters() const { return counters_; }
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Bounds bounds_;
+  Vec3 centre_{0.0};
+  double offset_ = 0;
+  mutable RayCounters counters_;
+};
+
+} // namespace rg

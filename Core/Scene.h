@@ -1,0 +1,55 @@
+#pragma once
+// Scene description as read from a file: polygons with a material each, and an optional camera.
+#include "Geometry.h"
+#include <string>
+#include <vector>
+#include <optional>
+
+namespace rg {
+
+struct Material {
+  std::string name;
+  RGB reflectance;  ///< Kd, diffuse reflectance, each channel in [0,1)
+  RGB emission;     ///< Ke, emitted radiance [W m^-2 sr^-1], each channel >= 0
+};
+
+struct Camera {
+  Vec3 eye{0, 0, 0};
+  Vec3 target{0, 0, 1};
+  Vec3 up{0, 1, 0};
+  double fovyDeg = 40.0;  ///< vertical field of view in degrees
+};
+
+/// One input face: a polygon of any vertex count (>= 3), as indices into Scene::vertices.
+struct Face {
+  std::vector<int> vertices;
+  int material = 0;   ///< index into Scene::materials
+  int sourceLine = 0; ///< line in the source file (0 if not from a file)
+};
+
+struct Scene {
+  std::vector<Vec3> vertices;
+  std::vector<Face> faces;
+  std::vector<Material> materials;
+  std::optional<Camera> camera;
+  std::string source;  ///< file it came from, for messages
+
+  Bounds bounds() const {
+    Bounds b;
+    for (const auto& p : vertices) b.extend(p);
+    return b;
+  }
+};
+
+/// Load an OBJ (+ its MTL files) with the RadGather convention: Kd = reflectance, Ke = emitted radiance.
+/// A camera is read from a comment line of the form
+///   # radgather-camera eye X Y Z target X Y Z up X Y Z fovy DEG
+/// Throws rg::Error with file and line for: missing or unreadable files, OBJ syntax errors,
+/// non-finite coordinates, face indices out of range, reflectance outside [0,1), negative or
+/// non-finite emission, an empty scene (no faces).
+Scene loadObj(const std::string& path);
+
+/// Check a Scene built in memory with the same rules as loadObj. Throws rg::Error.
+void validateScene(const Scene& scene);
+
+} // namespace rg

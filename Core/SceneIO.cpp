@@ -1,0 +1,714 @@
+// OBJ/MTL scene loading for RadGather.
+//
+// Loading is done in two stages:
+//  1. A strict line-by-line pre-validation of the OBJ and of every MTL it references.
+//     tinyobjloader is lenient (a malformed number silently becomes 0, "nan" becomes 0,
+//     an unknown keyword is skipped, an unknown material becomes "no material"), so every
+//     line is checked here first and any problem is reported as "file:line: message".
+//     This pass also resolves the face indices, reads the camera comment and produces a
+//     normalised copy of the text (comments stripped, tokens single-space separated,
+//     all material libraries merged into one) for stage 2.
+//  2. tinyobjloader (double build, triangulate = false) parses the normalised text and
+//     provides the polygons, their vertex indices and their material assignment. Its
+//     result is cross-checked face by face against stage 1.
+//
+// Numbers are taken from the stage-1 parse (std::from_chars, correctly rounded and
+// locale-independent) rather than from tinyobjloader, whose own float parser is not
+// correctly rounded ("0.73" becomes 0.7300000000000001): a reflectance written as 0.73
+// in the MTL is exactly the double 0.73 in the Scene.
+
+#include "Scene.h"
+#include "Error.h"
+
+#ifndef TINYOBJLOADER_USE_DOUBLE
+#define TINYOBJLOADER_USE_DOUBLE
+#endif
+#include <tiny_obj_loader.h>
+
+#include <charconv>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+
+namespace rg {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------
+// Small helpers
+
+std::string at(const std::string& file, int line) {
+  return file + ":" + std::to_string(line) + ": ";
+}
+
+[[noreturn]] void fail(const std::string& file, int line, const std::string& msg) {
+  throw Error(at(file, line) + msg);
+}
+
+std::string squote(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
+
+std::string fmt(const RGB& c) { return "(" + fmt(c.r) + ", " + fmt(c.g) + ", " + fmt(c.b) + ")"; }
+
+std::string fmt(const Vec3& v) { return "(" + fmt(v.x) + ", " + fmt(v.y) + ", " + fmt(v.z) + ")"; }
+
+bool isFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+/// Read a whole file. `context` prefixes the message (e.g. "scene.obj:3: ").
+std::string readFile(const std::string& path, const std::string& context, const std::string& what) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw Error(context + "cannot open " + what + squote(path) + ": is a directory");
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) {
+    const int e = errno;
+    throw Error(context + "cannot open " + what + squote(path) + ": " +
+                (e ? std::strerror(e) : "unknown error"));
+  }
+  std::string text;
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool bad = std::ferror(f) != 0;
+  const int e = errno;
+  std::fclose(f);
+  if (bad)
+    throw Error(context + "cannot read " + what + squote(path) + ": " +
+                (e ? std::strerror(e) : "read error"));
+  return text;
+}
+
+/// Splits `text` into lines (LF or CRLF), calling fn(lineNumber, line). Strips a UTF-8 BOM.
+template <class Fn>
+void forEachLine(std::string_view text, Fn&& fn) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  int lineNo = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (lineNo == INT_MAX) throw Error("file has too many lines");
+    fn(++lineNo, line);
+    pos = end + 1;
+  }
+}
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+/// Whitespace-separated tokens of `line`, up to a comment: a '#' at the start of a token.
+void tokenize(std::string_view line, std::vector<std::string_view>& toks) {
+  toks.clear();
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && isSpace(line[i])) ++i;
+    if (i >= line.size() || line[i] == '#') break;
+    size_t j = i;
+    while (j < line.size() && !isSpace(line[j])) ++j;
+    toks.push_back(line.substr(i, j - i));
+    i = j;
+  }
+}
+
+/// Strict number: the whole token must be a decimal floating-point number ("nan", "inf"
+/// are numbers too; the callers reject non-finite values). Returns nullptr or a reason.
+const char* parseNumber(std::string_view t, double& out) {
+  const char* b = t.data();
+  const char* e = b + t.size();
+  if (b != e && *b == '+') {  // from_chars does not take a leading '+'
+    ++b;
+    if (b != e && (*b == '+' || *b == '-')) return "is not a number";
+  }
+  if (b == e) return "is not a number";
+  auto r = std::from_chars(b, e, out);
+  if (r.ptr != e || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range))
+    return "is not a number";
+  if (r.ec == std::errc::result_out_of_range) {
+    // Outside the double range: 1e999 must become +inf (then rejected as non-finite),
+    // 1e-400 must become 0, as strtod does. from_chars leaves `out` unset, so go through
+    // long double, whose exponent range is much wider.
+    long double ld = 0;
+    auto r2 = std::from_chars(b, e, ld);
+    if (r2.ec != std::errc() || r2.ptr != e) return "is out of range";
+    out = static_cast<double>(ld);
+  }
+  return nullptr;
+}
+
+/// Strict integer (optional sign). Returns false if the token is not an int.
+bool parseInt(std::string_view t, long& out) {
+  const char* b = t.data();
+  const char* e = b + t.size();
+  if (b != e && *b == '+') {
+    ++b;
+    if (b != e && *b == '-') return false;
+  }
+  if (b == e) return false;
+  auto r = std::from_chars(b, e, out);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+double number(const std::string& file, int line, std::string_view tok, const char* what) {
+  double x = 0;
+  if (const char* why = parseNumber(tok, x))
+    fail(file, line, std::string(what) + " " + squote(tok) + " " + why);
+  if (!std::isfinite(x)) fail(file, line, "non-finite " + std::string(what) + " " + squote(tok));
+  return x;
+}
+
+/// Appends "kw toks[1] ... toks[end-1]\n" to `out` (the normalised text for tinyobjloader).
+void appendLine(std::string& out, std::string_view kw, const std::vector<std::string_view>& toks,
+                size_t end = std::string_view::npos) {
+  out.append(kw);
+  for (size_t i = 1; i < toks.size() && i < end; ++i) {
+    out.push_back(' ');
+    out.append(toks[i]);
+  }
+  out.push_back('\n');
+}
+
+// ---------------------------------------------------------------------------------------
+// MTL pre-validation
+
+struct MtlMaterial {
+  std::string name;
+  RGB kd{0.0}, ke{0.0};
+  std::string file;
+  int line = 0;      ///< newmtl line
+  int kdLine = 0;    ///< line of the Kd statement (0: none)
+  int keLine = 0;
+};
+
+struct MtlSet {
+  std::vector<MtlMaterial> materials;
+  std::map<std::string, int, std::less<>> byName;
+  std::string normalized;  ///< all MTL files, normalised and concatenated, for tinyobjloader
+};
+
+const char* channelName(int i) { return i == 0 ? "r" : (i == 1 ? "g" : "b"); }
+
+/// The material rules shared by loadObj and validateScene. Returns "" or what is wrong.
+std::string checkMaterialValues(const RGB& kd, const RGB& ke) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(kd[i]))
+      return std::string("reflectance (Kd) channel ") + channelName(i) + " is not finite: " + fmt(kd);
+    if (!(kd[i] >= 0.0 && kd[i] < 1.0))
+      return std::string("reflectance (Kd) channel ") + channelName(i) + " = " + fmt(kd[i]) +
+             " is outside [0,1): " + fmt(kd);
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(ke[i]))
+      return std::string("emission (Ke) channel ") + channelName(i) + " is not finite: " + fmt(ke);
+    if (ke[i] < 0.0)
+      return std::string("emission (Ke) channel ") + channelName(i) + " = " + fmt(ke[i]) +
+             " is negative: " + fmt(ke);
+  }
+  return {};
+}
+
+void parseMtl(const std::string& file, std::string_view text, MtlSet& set) {
+  std::vector<std::string_view> toks;
+  int current = -1;
+  const size_t firstNew = set.materials.size();
+
+  auto rgbValue = [&](int line, std::string_view kw) {
+    if (toks.size() != 4)
+      fail(file, line, std::string(kw) + " needs 3 numbers (r g b), got " +
+                           std::to_string(toks.size() - 1) + " values");
+    RGB c;
+    for (int i = 0; i < 3; ++i) {
+      double x = 0;
+      if (const char* why = parseNumber(toks[1 + i], x))
+        fail(file, line, std::string(kw) + " value " + squote(toks[1 + i]) + " " + why);
+      c[i] = x;  // non-finite values are reported by the material check, naming the material
+    }
+    return c;
+  };
+
+  forEachLine(text, [&](int line, std::string_view raw) {
+    tokenize(raw, toks);
+    if (toks.empty()) return;
+    const std::string_view kw = toks[0];
+    if (kw == "newmtl") {
+      if (toks.size() != 2)
+        fail(file, line, toks.size() < 2 ? "newmtl without a material name"
+                                         : "material names must not contain whitespace");
+      auto it = set.byName.find(toks[1]);
+      if (it != set.byName.end()) {
+        const MtlMaterial& first = set.materials[it->second];
+        fail(file, line, "material " + squote(toks[1]) + " is defined twice (first at " +
+                             first.file + ":" + std::to_string(first.line) + ")");
+      }
+      MtlMaterial m;
+      m.name = std::string(toks[1]);
+      m.file = file;
+      m.line = line;
+      current = static_cast<int>(set.materials.size());
+      set.byName.emplace(m.name, current);
+      set.materials.push_back(std::move(m));
+    } else if (kw == "Kd" || kw == "Ke") {
+      if (current < 0) fail(file, line, std::string(kw) + " before any newmtl");
+      MtlMaterial& m = set.materials[current];
+      if (kw == "Kd") {
+        m.kd = rgbValue(line, kw);
+        m.kdLine = line;
+      } else {
+        m.ke = rgbValue(line, kw);
+        m.keLine = line;
+      }
+    }
+    // Every other MTL statement (Ns, Ka, Ks, d, Tr, illum, Ni, map_*, ...) is accepted
+    // and ignored: RadGather materials are purely diffuse.
+    appendLine(set.normalized, kw, toks);
+  });
+
+  for (size_t i = firstNew; i < set.materials.size(); ++i) {
+    const MtlMaterial& m = set.materials[i];
+    const std::string why = checkMaterialValues(m.kd, m.ke);
+    if (!why.empty()) {
+      const bool kdProblem = why.rfind("reflectance", 0) == 0;
+      const int line = kdProblem ? (m.kdLine ? m.kdLine : m.line) : (m.keLine ? m.keLine : m.line);
+      fail(file, line, "material " + squote(m.name) + ": " + why);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Camera
+
+const char* const kCameraFormat =
+    "expected '# radgather-camera eye X Y Z target X Y Z up X Y Z fovy DEG'";
+
+/// Geometric camera rules shared by loadObj and validateScene. Returns "" or what is wrong.
+std::string checkCamera(const Camera& c) {
+  if (!isFinite(c.eye) || !isFinite(c.target) || !isFinite(c.up) || !std::isfinite(c.fovyDeg))
+    return "non-finite camera value";
+  if (!(c.fovyDeg > 0.0 && c.fovyDeg < 180.0))
+    return "fovy " + fmt(c.fovyDeg) + " must be in (0,180) degrees";
+  const Vec3 dir = c.target - c.eye;
+  const double ld = glm::length(dir), lu = glm::length(c.up);
+  if (!(ld > 0.0)) return "eye and target are the same point " + fmt(c.eye);
+  if (!(lu > 0.0)) return "up vector is zero";
+  if (!(glm::length(glm::cross(dir, c.up)) > 1e-12 * ld * lu))
+    return "up vector " + fmt(c.up) + " is parallel to the view direction " + fmt(dir);
+  return {};
+}
+
+Camera parseCamera(const std::string& file, int line, const std::vector<std::string_view>& t) {
+  auto bad = [&](const std::string& why) {
+    fail(file, line, "malformed radgather-camera line: " + why + "; " + kCameraFormat);
+  };
+  Camera cam;
+  bool seen[4] = {false, false, false, false};
+  size_t i = 1;
+  while (i < t.size()) {
+    const std::string_view key = t[i];
+    int k = -1;
+    if (key == "eye") k = 0;
+    else if (key == "target") k = 1;
+    else if (key == "up") k = 2;
+    else if (key == "fovy") k = 3;
+    else bad("unexpected token " + squote(key));
+    if (seen[k]) bad(squote(key) + " given twice");
+    seen[k] = true;
+    const size_t n = k == 3 ? 1 : 3;
+    double v[3] = {0, 0, 0};
+    for (size_t j = 0; j < n; ++j) {
+      if (i + 1 + j >= t.size() || parseNumber(t[i + 1 + j], v[j]) != nullptr) {
+        bad(std::string(key) + " needs " + (n == 1 ? "1 number" : "3 numbers") +
+            (i + 1 + j < t.size() ? ", got " + squote(t[i + 1 + j]) : std::string(", line ends early")));
+      }
+      if (!std::isfinite(v[j])) bad("non-finite " + std::string(key) + " value " + squote(t[i + 1 + j]));
+    }
+    if (k == 0) cam.eye = Vec3(v[0], v[1], v[2]);
+    else if (k == 1) cam.target = Vec3(v[0], v[1], v[2]);
+    else if (k == 2) cam.up = Vec3(v[0], v[1], v[2]);
+    else cam.fovyDeg = v[0];
+    i += 1 + n;
+  }
+  static const char* const names[4] = {"eye", "target", "up", "fovy"};
+  for (int k = 0; k < 4; ++k)
+    if (!seen[k]) bad(std::string("missing '") + names[k] + "'");
+  const std::string why = checkCamera(cam);
+  if (!why.empty()) fail(file, line, "radgather-camera: " + why);
+  return cam;
+}
+
+// ---------------------------------------------------------------------------------------
+// OBJ pre-validation
+
+struct PreFace {
+  int line = 0;
+  size_t first = 0;  ///< into ObjPre::indices
+  int count = 0;
+  int usemtl = -1;   ///< into ObjPre::usemtls, -1: no material
+};
+
+struct UseMtl {
+  std::string name;
+  int line = 0;
+};
+
+/// A positive index beyond the elements defined so far (a forward reference, legal for
+/// absolute indices): checked against the final count at the end of the file.
+struct ForwardRef {
+  int line = 0;
+  long index = 0;
+  int kind = 0;  ///< 0 v, 1 vt, 2 vn
+  std::string token;
+};
+
+struct ObjPre {
+  std::vector<Vec3> vertices;
+  std::vector<int> indices;  ///< resolved 0-based vertex indices of all faces, face after face
+  std::vector<PreFace> faces;
+  std::vector<UseMtl> usemtls;
+  std::vector<ForwardRef> forward;
+  std::optional<Camera> camera;
+  MtlSet mtl;
+  std::vector<std::string> mtlFiles;  ///< resolved paths already loaded
+  std::string normalized;             ///< OBJ text for tinyobjloader (without mtllib)
+  long counts[3] = {0, 0, 0};         ///< v, vt, vn defined so far
+};
+
+const char* kindName(int k) { return k == 0 ? "vertex" : (k == 1 ? "texture coordinate" : "normal"); }
+
+/// One index of a vertex reference ("3", "-1"), resolved to 0-based.
+long resolveIndex(const std::string& file, int line, std::string_view part, std::string_view tok,
+                  int kind, ObjPre& pre) {
+  long idx = 0;
+  if (!parseInt(part, idx))
+    fail(file, line, "malformed vertex reference " + squote(tok) +
+                         " (expected v, v/vt, v//vn or v/vt/vn with integer indices)");
+  const long n = pre.counts[kind];
+  if (idx == 0)
+    fail(file, line, "vertex reference " + squote(tok) + ": " + kindName(kind) +
+                         " index 0 is invalid (OBJ indices start at 1)");
+  if (idx < 0) {
+    if (n + idx < 0)
+      fail(file, line, "vertex reference " + squote(tok) + ": relative " + kindName(kind) +
+                           " index " + std::to_string(idx) + " is out of range (" +
+                           std::to_string(n) + " defined before this line)");
+    return n + idx;
+  }
+  if (idx > INT_MAX)
+    fail(file, line, "vertex reference " + squote(tok) + ": " + kindName(kind) + " index " +
+                         std::to_string(idx) + " is out of range");
+  if (idx > n) pre.forward.push_back({line, idx, kind, std::string(tok)});
+  return idx - 1;
+}
+
+/// A vertex reference of an f/l/p statement: v, v/vt, v//vn or v/vt/vn. Returns the vertex.
+int parseVertexRef(const std::string& file, int line, std::string_view tok, ObjPre& pre) {
+  std::string_view parts[3];
+  int n = 0;
+  size_t pos = 0;
+  while (true) {
+    const size_t slash = tok.find('/', pos);
+    if (n == 3) fail(file, line, "malformed vertex reference " + squote(tok) + " (too many '/')");
+    parts[n++] = tok.substr(pos, slash == std::string_view::npos ? std::string_view::npos : slash - pos);
+    if (slash == std::string_view::npos) break;
+    pos = slash + 1;
+  }
+  const long v = resolveIndex(file, line, parts[0], tok, 0, pre);
+  if (n >= 2 && !(n == 3 && parts[1].empty())) resolveIndex(file, line, parts[1], tok, 1, pre);
+  if (n == 3) resolveIndex(file, line, parts[2], tok, 2, pre);
+  return static_cast<int>(v);
+}
+
+void loadMtllib(const std::string& objFile, int line, std::string_view name, ObjPre& pre) {
+  fs::path p{std::string(name)};
+  if (p.is_relative()) p = fs::path(objFile).parent_path() / p;
+  const std::string resolved = p.lexically_normal().string();
+  for (const auto& f : pre.mtlFiles)
+    if (f == resolved) return;  // the same library twice: load it once
+  const std::string text = readFile(resolved, at(objFile, line), "material library ");
+  pre.mtlFiles.push_back(resolved);
+  parseMtl(resolved, text, pre.mtl);
+}
+
+void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre) {
+  std::vector<std::string_view> toks;
+  int currentMtl = -1;
+  pre.normalized.reserve(text.size());
+
+  forEachLine(text, [&](int line, std::string_view raw) {
+    const size_t s = raw.find_first_not_of(" \t\r\v\f");
+    if (s == std::string_view::npos) return;  // blank line
+    if (raw[s] == '#') {                      // comment, possibly a RadGather directive
+      tokenize(raw.substr(s + 1), toks);
+      if (toks.empty()) return;
+      if (toks[0] == "radgather-camera") {
+        if (pre.camera) fail(file, line, "second radgather-camera line (the camera is already set)");
+        pre.camera = parseCamera(file, line, toks);
+      } else if (toks[0].substr(0, 10) == "radgather-") {
+        fail(file, line, "unknown RadGather directive " + squote(toks[0]) +
+                             " (the only one is 'radgather-camera')");
+      }
+      return;
+    }
+    tokenize(raw, toks);
+    if (toks.empty()) return;
+    const std::string_view kw = toks[0];
+    const size_t n = toks.size() - 1;  // arguments
+
+    auto numbers = [&](size_t lo, size_t hi, const char* what, const char* expect) {
+      if (n < lo || n > hi)
+        fail(file, line, std::string(kw) + " needs " + expect + ", got " + std::to_string(n) +
+                             (n == 1 ? " value" : " values"));
+      for (size_t i = 1; i <= n; ++i) number(file, line, toks[i], what);
+    };
+
+    if (kw == "v") {
+      if (n != 3 && n != 6)
+        fail(file, line, "v needs 3 coordinates (optionally followed by 3 colour values), got " +
+                             std::to_string(n) + (n == 1 ? " value" : " values"));
+      Vec3 p;
+      for (int i = 0; i < 3; ++i) p[i] = number(file, line, toks[1 + i], "coordinate");
+      for (size_t i = 4; i <= n; ++i) number(file, line, toks[i], "colour value");
+      if (pre.counts[0] == INT_MAX) fail(file, line, "too many vertices");
+      pre.vertices.push_back(p);
+      ++pre.counts[0];
+      // Only the position goes to tinyobjloader; colours are not used by RadGather.
+      appendLine(pre.normalized, kw, toks, 4);
+    } else if (kw == "vn") {
+      numbers(3, 3, "normal component", "3 numbers");
+      ++pre.counts[2];
+      appendLine(pre.normalized, kw, toks);
+    } else if (kw == "vt") {
+      numbers(1, 3, "texture coordinate", "1 to 3 numbers");
+      ++pre.counts[1];
+      appendLine(pre.normalized, kw, toks);
+    } else if (kw == "vp") {
+      numbers(1, 3, "parameter value", "1 to 3 numbers");  // not used, not passed on
+    } else if (kw == "f") {
+      if (n < 3)
+        fail(file, line, "face needs at least 3 vertices, got " + std::to_string(n));
+      if (n > 255)  // tinyobjloader stores the vertex count of a face in an unsigned char
+        fail(file, line, "face has " + std::to_string(n) + " vertices; at most 255 are supported");
+      PreFace f;
+      f.line = line;
+      f.first = pre.indices.size();
+      f.count = static_cast<int>(n);
+      f.usemtl = currentMtl;
+      for (size_t i = 1; i <= n; ++i) pre.indices.push_back(parseVertexRef(file, line, toks[i], pre));
+      pre.faces.push_back(f);
+      appendLine(pre.normalized, kw, toks);
+    } else if (kw == "l" || kw == "p") {
+      // Lines and points carry no area: checked, not passed on.
+      if (n < (kw == "l" ? 2u : 1u))
+        fail(file, line, kw == "l" ? "l needs at least 2 vertices" : "p needs at least 1 vertex");
+      for (size_t i = 1; i <= n; ++i) parseVertexRef(file, line, toks[i], pre);
+    } else if (kw == "o" || kw == "g") {
+      appendLine(pre.normalized, kw, toks);
+    } else if (kw == "s") {
+      if (n != 1) fail(file, line, "s needs 1 value (a smoothing group number or 'off')");
+    } else if (kw == "usemtl") {
+      if (n != 1)
+        fail(file, line, n == 0 ? "usemtl without a material name"
+                                : "material names must not contain whitespace");
+      currentMtl = static_cast<int>(pre.usemtls.size());
+      pre.usemtls.push_back({std::string(toks[1]), line});
+      appendLine(pre.normalized, kw, toks);
+    } else if (kw == "mtllib") {
+      if (n == 0) fail(file, line, "mtllib without a file name");
+      for (size_t i = 1; i <= n; ++i) loadMtllib(file, line, toks[i], pre);
+    } else {
+      fail(file, line, "unknown keyword " + squote(kw));
+    }
+  });
+
+  for (const ForwardRef& r : pre.forward)
+    if (r.index > pre.counts[r.kind])
+      fail(file, r.line, "vertex reference " + squote(r.token) + ": " + kindName(r.kind) + " index " +
+                             std::to_string(r.index) + " is out of range (" +
+                             std::to_string(pre.counts[r.kind]) + " defined in the file)");
+
+  // usemtl may precede the mtllib that defines the material: resolved at the end.
+  for (const UseMtl& u : pre.usemtls)
+    if (pre.mtl.byName.find(u.name) == pre.mtl.byName.end())
+      fail(file, u.line, "unknown material " + squote(u.name) + " (not defined in " +
+                             (pre.mtlFiles.empty() ? std::string("any material library: the file has no mtllib")
+                                                   : "any material library") + ")");
+
+  if (pre.faces.empty()) throw Error(file + ": empty scene: no faces");
+}
+
+// ---------------------------------------------------------------------------------------
+// tinyobjloader stage
+
+/// Hands tinyobjloader all material libraries of the OBJ, already read and validated,
+/// as one library.
+class MergedMaterialReader : public tinyobj::MaterialReader {
+public:
+  explicit MergedMaterialReader(const std::string& text) : text_(text) {}
+  bool operator()(const std::string&, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* matMap, std::string* warn, std::string* err) override {
+    std::istringstream in(text_);
+    tinyobj::LoadMtl(matMap, materials, &in, warn, err);
+    return true;
+  }
+
+private:
+  const std::string& text_;
+};
+
+const char* const kMergedMtlName = "radgather-merged-materials";
+
+[[noreturn]] void disagree(const std::string& file, int line, const std::string& what) {
+  fail(file, line, "internal error: tinyobjloader and the RadGather pre-parser disagree (" + what + ")");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+void validateScene(const Scene& scene) {
+  const std::string src = scene.source.empty() ? std::string("scene") : scene.source;
+  auto facePrefix = [&](size_t i) {
+    const Face& f = scene.faces[i];
+    if (f.sourceLine > 0 && !scene.source.empty())
+      return at(scene.source, f.sourceLine) + "face " + std::to_string(i) + ": ";
+    return src + ": face " + std::to_string(i) + ": ";
+  };
+
+  if (scene.faces.empty()) throw Error(src + ": empty scene: no faces");
+
+  for (size_t i = 0; i < scene.vertices.size(); ++i)
+    if (!isFinite(scene.vertices[i]))
+      throw Error(src + ": vertex " + std::to_string(i) + " has a non-finite coordinate " +
+                  fmt(scene.vertices[i]));
+
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    const std::string why = checkMaterialValues(m.reflectance, m.emission);
+    if (!why.empty())
+      throw Error(src + ": material " + squote(m.name) + " (index " + std::to_string(i) + "): " + why);
+  }
+
+  const size_t nv = scene.vertices.size(), nm = scene.materials.size();
+  for (size_t i = 0; i < scene.faces.size(); ++i) {
+    const Face& f = scene.faces[i];
+    if (f.vertices.size() < 3)
+      throw Error(facePrefix(i) + "has " + std::to_string(f.vertices.size()) +
+                  " vertices; a face needs at least 3");
+    for (int v : f.vertices)
+      if (v < 0 || static_cast<size_t>(v) >= nv)
+        throw Error(facePrefix(i) + "vertex index " + std::to_string(v) + " is out of range [0, " +
+                    std::to_string(nv) + ")");
+    if (f.material < 0 || static_cast<size_t>(f.material) >= nm)
+      throw Error(facePrefix(i) + "material index " + std::to_string(f.material) +
+                  " is out of range [0, " + std::to_string(nm) + ")");
+  }
+
+  if (scene.camera) {
+    const std::string why = checkCamera(*scene.camera);
+    if (!why.empty()) throw Error(src + ": camera: " + why);
+  }
+}
+
+Scene loadObj(const std::string& path) {
+  const std::string text = readFile(path, "", "");
+
+  // Stage 1: strict pre-validation.
+  ObjPre pre;
+  preValidateObj(path, text, pre);
+
+  // Stage 2: tinyobjloader on the normalised text.
+  std::string objText;
+  if (!pre.mtlFiles.empty()) objText = std::string("mtllib ") + kMergedMtlName + "\n";
+  objText += pre.normalized;
+  std::istringstream objStream(objText);
+  MergedMaterialReader reader(pre.mtl.normalized);
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> tmats;
+  std::string warn, err;
+  if (!tinyobj::LoadObj(&attrib, &shapes, &tmats, &warn, &err, &objStream, &reader,
+                        /*triangulate=*/false, /*default_vcols_fallback=*/false))
+    throw Error(path + ": tinyobjloader failed: " + err);
+
+  // Cross-check the vertices (values are taken from stage 1, see the top of the file).
+  if (attrib.vertices.size() != 3 * pre.vertices.size())
+    throw Error(path + ": internal error: tinyobjloader read " + std::to_string(attrib.vertices.size() / 3) +
+                " vertices, the pre-parser " + std::to_string(pre.vertices.size()));
+  for (size_t i = 0; i < pre.vertices.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double a = attrib.vertices[3 * i + k], b = pre.vertices[i][k];
+      if (!(std::fabs(a - b) <= 1e-9 * std::fmax(std::fabs(a), std::fabs(b)) + 1e-300))
+        throw Error(path + ": internal error: tinyobjloader read vertex " + std::to_string(i + 1) +
+                    " as " + fmt(a) + " instead of " + fmt(b) + " (coordinate " + std::to_string(k) + ")");
+    }
+
+  Scene scene;
+  scene.source = path;
+  scene.vertices = pre.vertices;
+  scene.camera = pre.camera;
+  for (const MtlMaterial& m : pre.mtl.materials) scene.materials.push_back({m.name, m.kd, m.ke});
+  int defaultMaterial = -1;
+
+  size_t fi = 0;
+  for (const tinyobj::shape_t& shape : shapes) {
+    const tinyobj::mesh_t& mesh = shape.mesh;
+    size_t offset = 0;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+      const int nv = mesh.num_face_vertices[f];
+      if (fi >= pre.faces.size())
+        throw Error(path + ": internal error: tinyobjloader read more faces than the file has");
+      const PreFace& pf = pre.faces[fi];
+      if (nv != pf.count) disagree(path, pf.line, "vertex count " + std::to_string(nv));
+      if (offset + nv > mesh.indices.size() || f >= mesh.material_ids.size())
+        disagree(path, pf.line, "truncated mesh");
+      Face face;
+      face.sourceLine = pf.line;
+      face.vertices.resize(nv);
+      for (int k = 0; k < nv; ++k) {
+        const int v = mesh.indices[offset + k].vertex_index;
+        if (v != pre.indices[pf.first + k]) disagree(path, pf.line, "vertex index");
+        face.vertices[k] = v;
+      }
+      const int tid = mesh.material_ids[f];
+      const std::string tname =
+          tid >= 0 && static_cast<size_t>(tid) < tmats.size() ? tmats[tid].name : std::string();
+      const std::string* mine = pf.usemtl >= 0 ? &pre.usemtls[pf.usemtl].name : nullptr;
+      if ((mine ? *mine : std::string()) != tname || (mine && tid < 0))
+        disagree(path, pf.line, "material " + squote(tname));
+      if (mine) {
+        face.material = pre.mtl.byName.find(*mine)->second;
+      } else {
+        if (defaultMaterial < 0) {
+          defaultMaterial = static_cast<int>(scene.materials.size());
+          scene.materials.push_back({"default", RGB(0.73), RGB(0.0)});
+        }
+        face.material = defaultMaterial;
+      }
+      scene.faces.push_back(std::move(face));
+      offset += nv;
+      ++fi;
+    }
+  }
+  if (fi != pre.faces.size())
+    throw Error(path + ": internal error: tinyobjloader read " + std::to_string(fi) +
+                " faces, the file has " + std::to_string(pre.faces.size()));
+
+  validateScene(scene);
+  return scene;
+}
+
+}  // namespace rg

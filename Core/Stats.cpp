@@ -1,0 +1,113 @@
+#include "Stats.h"
+#include "Error.h"
+#include "Meshing.h"
+#include "Radiosity.h"
+
+#include <nlohmann/json.hpp>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace rg {
+
+std::string summaryText(const SolveReport& r) {
+  const MeshReport& m = *r.mesh;
+  const RadiosityStats& s = *r.radiosity;
+  char buf[4096];
+  std::ostringstream o;
+  o << "RadGather solve: " << r.scene << "\n";
+  std::snprintf(buf, sizeof buf,
+                "  mesh      %d input faces -> %d patches (%d quads, %d triangles); %d triangulated,"
+                " %d degenerate dropped, %d self-intersecting dropped\n",
+                m.inputFaces, m.patches, m.quads, m.triangles, m.triangulated, m.droppedDegenerate,
+                m.droppedSelfIntersecting);
+  o << buf;
+  std::snprintf(buf, sizeof buf,
+                "  hierarchy %d elements (%d leaves, max level %d), %d links (%d full, %d partial;"
+                " %d occluded dropped)\n",
+                s.elements, s.leaves, s.maxLevel, s.links, s.linksFull, s.linksPartial,
+                s.linksOccludedDropped);
+  o << buf;
+  std::snprintf(buf, sizeof buf,
+                "  solve     %d iterations over %d refine passes, last relative change %.2e (%s),"
+                " %llu shadow rays, %llu form factors\n",
+                s.iterations, s.refinePasses, s.lastRelChange,
+                s.converged ? "converged" : "NOT converged", (unsigned long long)s.shadowRays,
+                (unsigned long long)s.formFactors);
+  o << buf;
+  std::snprintf(buf, sizeof buf, "  power     emitted %.6g W, total radiant exitance %.6g W%s\n",
+                s.emittedPower, s.totalPower,
+                s.hasEmitter ? "" : "  (no emitter: the solution is black)");
+  o << buf;
+  std::snprintf(buf, sizeof buf, "  memory    link store %.2f MiB, element store %.2f MiB\n",
+                s.linkStoreBytes / 1048576.0, s.elementStoreBytes / 1048576.0);
+  o << buf;
+  std::snprintf(buf, sizeof buf,
+                "  time      load %.3f s, mesh %.3f s, links %.3f s, refine %.3f s, solve %.3f s,"
+                " write %.3f s (%d threads)\n",
+                r.timeLoad, r.timeMesh, s.timeInitialLinks, s.timeRefine, s.timeSolve, r.timeWrite,
+                r.threads);
+  o << buf;
+  if (!r.elementsFile.empty()) o << "  wrote     " << r.elementsFile << "\n";
+  if (!r.linksFile.empty()) o << "  wrote     " << r.linksFile << "\n";
+  if (!r.statsFile.empty()) o << "  wrote     " << r.statsFile << "\n";
+  return o.str();
+}
+
+std::string statsJson(const SolveReport& r) {
+  using nlohmann::json;
+  const MeshReport& m = *r.mesh;
+  const RadiosityStats& s = *r.radiosity;
+  json j;
+  j["scene"] = r.scene;
+  j["threads"] = r.threads;
+  j["mesh"] = {{"input_faces", m.inputFaces},     {"patches", m.patches},
+               {"quads", m.quads},                {"triangles", m.triangles},
+               {"triangulated", m.triangulated},  {"dropped_degenerate", m.droppedDegenerate},
+               {"dropped_self_intersecting", m.droppedSelfIntersecting}};
+  j["radiosity"] = {{"elements", s.elements},
+                    {"leaves", s.leaves},
+                    {"max_level", s.maxLevel},
+                    {"links", s.links},
+                    {"links_full", s.linksFull},
+                    {"links_partial", s.linksPartial},
+                    {"links_occluded_dropped", s.linksOccludedDropped},
+                    {"iterations", s.iterations},
+                    {"refine_passes", s.refinePasses},
+                    {"converged", s.converged},
+                    {"last_relative_change", s.lastRelChange},
+                    {"shadow_rays", s.shadowRays},
+                    {"form_factors", s.formFactors},
+                    {"emitted_power_W", s.emittedPower},
+                    {"total_power_W", s.totalPower},
+                    {"has_emitter", s.hasEmitter},
+                    {"link_store_bytes", s.linkStoreBytes},
+                    {"element_store_bytes", s.elementStoreBytes}};
+  if (r.options) {
+    const RadiosityOptions& o = *r.options;
+    j["options"] = {{"eps", o.eps},
+                    {"oracle", o.oracle == RadiosityOptions::Oracle::BFA ? "bfa" : "spread"},           {"min_area_rel", o.minAreaRel},
+                    {"vis_rays", o.visRays},  {"quad_order", o.quadOrder},
+                    {"tolerance", o.tolerance}, {"max_iterations", o.maxIterations},
+                    {"seed", o.seed}};
+  }
+  j["time_s"] = {{"load", r.timeLoad},
+                 {"mesh", r.timeMesh},
+                 {"initial_links", s.timeInitialLinks},
+                 {"refine", s.timeRefine},
+                 {"solve", s.timeSolve},
+                 {"radiosity_total", s.timeTotal},
+                 {"write", r.timeWrite}};
+  j["files"] = {{"elements", r.elementsFile}, {"links", r.linksFile}};
+  return j.dump(2) + "\n";
+}
+
+void writeTextFile(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!f) throw Error("cannot write '" + path + "'");
+  f << text;
+  f.flush();
+  if (!f) throw Error("error while writing '" + path + "'");
+}
+
+} // namespace rg

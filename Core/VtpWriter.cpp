@@ -1,0 +1,107 @@
+#include "VtpWriter.h"
+#include "Error.h"
+#include "Radiosity.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace rg {
+namespace {
+
+std::ofstream openOut(const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw Error("cannot write '" + path + "'");
+  f.precision(9);
+  return f;
+}
+
+template <class Fn>
+void dataArray(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
+  o << "        <DataArray type=\"" << type << "\" Name=\"" << name
+    << "\" NumberOfComponents=\"" << comps << "\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < comps; ++c) o << value(i, c) << ' ';
+    o << '\n';
+  }
+  o << "        </DataArray>\n";
+}
+
+void finish(std::ofstream& f, const std::string& path) {
+  f.flush();
+  if (!f) throw Error("error while writing '" + path + "'");
+}
+} // namespace
+
+void writeElementsVtp(const std::string& path, const RadiositySolver& s) {
+  const auto& el = s.elements();
+  std::vector<int> leaves;
+  for (size_t i = 0; i < el.size(); ++i)
+    if (el[i].isLeaf()) leaves.push_back(static_cast<int>(i));
+  size_t npts = 0;
+  for (int e : leaves) npts += el[e].poly.n;
+  auto f = openOut(path);
+  f << "<?xml version=\"1.0\"?>\n"
+       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+       "  <PolyData>\n"
+    << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << leaves.size() << "\">\n"
+    << "      <Points>\n";
+  std::vector<Vec3> pts;
+  pts.reserve(npts);
+  for (int e : leaves)
+    for (int k = 0; k < el[e].poly.n; ++k) pts.push_back(el[e].poly.v[k]);
+  dataArray(f, "Float64", "Points", 3, pts.size(), [&](size_t i, int c) { return pts[i][c]; });
+  f << "      </Points>\n      <Polys>\n";
+  {
+    std::vector<int64_t> conn, offs;
+    int64_t o = 0;
+    for (int e : leaves) {
+      for (int k = 0; k < el[e].poly.n; ++k) conn.push_back(o + k);
+      o += el[e].poly.n;
+      offs.push_back(o);
+    }
+    dataArray(f, "Int64", "connectivity", 1, conn.size(), [&](size_t i, int) { return conn[i]; });
+    dataArray(f, "Int64", "offsets", 1, offs.size(), [&](size_t i, int) { return offs[i]; });
+  }
+  f << "      </Polys>\n      <CellData Scalars=\"Radiosity\">\n";
+  const size_t n = leaves.size();
+  auto E = [&](size_t i) -> const Element& { return el[leaves[i]]; };
+  dataArray(f, "Float64", "Radiosity", 3, n, [&](size_t i, int c) { return M_PI * E(i).L[c]; });
+  dataArray(f, "Float64", "Radiance", 3, n, [&](size_t i, int c) { return E(i).L[c]; });
+  dataArray(f, "Float64", "Reflectance", 3, n, [&](size_t i, int c) { return E(i).rho[c]; });
+  dataArray(f, "Float64", "Emission", 3, n, [&](size_t i, int c) { return E(i).Le[c]; });
+  dataArray(f, "Int32", "PatchId", 1, n, [&](size_t i, int) { return E(i).patch; });
+  dataArray(f, "Int32", "Level", 1, n, [&](size_t i, int) { return E(i).level; });
+  dataArray(f, "Int32", "ElementId", 1, n, [&](size_t i, int) { return leaves[i]; });
+  f << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  finish(f, path);
+}
+
+void writeLinksVtp(const std::string& path, const RadiositySolver& s) {
+  const auto& el = s.elements();
+  const auto& ln = s.links();
+  auto f = openOut(path);
+  f << "<?xml version=\"1.0\"?>\n"
+       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+       "  <PolyData>\n"
+    << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size() << "\">\n"
+    << "      <Points>\n";
+  dataArray(f, "Float64", "Points", 3, 2 * ln.size(), [&](size_t i, int c) {
+    const Link& l = ln[i / 2];
+    return el[i % 2 == 0 ? l.receiver : l.source].poly.centroid()[c];
+  });
+  f << "      </Points>\n      <Lines>\n";
+  dataArray(f, "Int64", "connectivity", 1, 2 * ln.size(), [&](size_t i, int) { return int64_t(i); });
+  dataArray(f, "Int64", "offsets", 1, ln.size(), [&](size_t i, int) { return int64_t(2 * i + 2); });
+  f << "      </Lines>\n      <CellData>\n";
+  dataArray(f, "Float64", "FormFactor", 1, ln.size(), [&](size_t i, int) { return ln[i].F; });
+  dataArray(f, "Float32", "Visibility", 1, ln.size(), [&](size_t i, int) { return ln[i].vis; });
+  dataArray(f, "UInt8", "VisClass", 1, ln.size(), [&](size_t i, int) { return int(ln[i].cls); });
+  dataArray(f, "Int32", "Receiver", 1, ln.size(), [&](size_t i, int) { return ln[i].receiver; });
+  dataArray(f, "Int32", "Source", 1, ln.size(), [&](size_t i, int) { return ln[i].source; });
+  f << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  finish(f, path);
+}
+
+} // namespace rg

@@ -1,0 +1,104 @@
+// End-to-end tests of the radgather program: exit codes, messages and output files.
+#include "TestScenes.h"
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace {
+struct CliRun { int code; std::string out; };
+
+CliRun run(const std::string& args) {
+  std::string cmd = std::string(RG_CLI) + " " + args + " 2>&1";
+  CliRun r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  std::string path = rgtest::tempPath(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kBoxObj =
+    "mtllib box.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "usemtl white\n"
+    "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 2 6 7 3\nf 3 7 8 4\nf 4 8 5 1\n";
+} // namespace
+
+TEST(Cli, SolvesTheCornellBox) {
+  std::string out = rgtest::tempPath("cornell_elements.vtp");
+  std::string stats = rgtest::tempPath("cornell_stats.json");
+  std::remove(out.c_str());
+  CliRun r = run("solve " RG_DATA_DIR "/cornell_box.obj --quiet --out " + out + " --stats " + stats);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("patches"), std::string::npos);
+  EXPECT_NE(r.out.find("links"), std::string::npos);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["mesh"]["input_faces"].get<int>(), 16);
+  EXPECT_GT(j["radiosity"]["elements"].get<int>(), j["mesh"]["patches"].get<int>());
+  EXPECT_GT(j["radiosity"]["links"].get<int>(), 100);
+  EXPECT_GT(j["radiosity"]["shadow_rays"].get<double>(), 0);
+  EXPECT_TRUE(j["radiosity"]["converged"].get<bool>());
+  EXPECT_TRUE(j["radiosity"]["has_emitter"].get<bool>());
+  std::ifstream vtp(out);
+  std::stringstream ss;
+  ss << vtp.rdbuf();
+  for (const char* name : {"Radiosity", "Radiance", "Reflectance", "Emission", "PatchId", "Level"})
+    EXPECT_NE(ss.str().find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+}
+
+TEST(Cli, NoEmitterIsValidAndSaysSo) {
+  writeFile("box.mtl", "newmtl white\nKd 0.5 0.5 0.5\n");
+  std::string obj = writeFile("box.obj", kBoxObj);
+  CliRun r = run("solve " + obj + " --quiet --out ''");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("no emitter"), std::string::npos) << r.out;
+}
+
+// Each bad input: a clear message and a non-zero exit, never a crash (exit >= 128).
+TEST(Cli, BadInputsFailCleanly) {
+  struct Case { std::string obj, mtl, expect; };
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 1 0\n";
+  std::vector<Case> cases = {
+      {"", "", "cannot open"},
+      {"mtllib bad.mtl\n" + v + "usemtl m\nf 1 2 3\nx 1 2\n", "newmtl m\nKd 0.5 0.5 0.5\n", ":7"},
+      {"mtllib bad.mtl\nv 0 nan 0\nv 1 0 0\nv 1 1 0\nusemtl m\nf 1 2 3\n", "newmtl m\nKd 0.5 0.5 0.5\n", "finite"},
+      {"mtllib bad.mtl\nv 0 inf 0\nv 1 0 0\nv 1 1 0\nusemtl m\nf 1 2 3\n", "newmtl m\nKd 0.5 0.5 0.5\n", "finite"},
+      {"mtllib bad.mtl\n" + v + "usemtl m\nf 1 2 3\n", "newmtl m\nKd 1.0 0.5 0.5\n", "m"},
+      {"mtllib bad.mtl\n" + v + "usemtl m\nf 1 2 3\n", "newmtl m\nKd 0.5 0.5 0.5\nKe -1 0 0\n", "m"},
+      {"mtllib bad.mtl\n" + v, "newmtl m\nKd 0.5 0.5 0.5\n", "empty"},
+      {"mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 2 0 0\nusemtl m\nf 1 2 3\n", "newmtl m\nKd 0.5 0.5 0.5\n", "degenerate"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    std::string path;
+    if (c.obj.empty()) {
+      path = rgtest::tempPath("does_not_exist.obj");
+      std::remove(path.c_str());
+    } else {
+      writeFile("bad.mtl", c.mtl);
+      path = writeFile("bad" + std::to_string(i) + ".obj", c.obj);
+    }
+    CliRun r = run("solve " + path + " --quiet --out ''");
+    EXPECT_EQ(r.code, 1) << "case " << i << ": " << r.out;
+    EXPECT_NE(r.out.find("error"), std::string::npos) << "case " << i << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << "case " << i << ": " << r.out;
+    ++i;
+  }
+  // Bad option values are refused by the parser with a non-zero exit.
+  CliRun r = run("solve " RG_DATA_DIR "/cornell_box.obj --eps -1");
+  EXPECT_NE(r.code, 0);
+  EXPECT_LT(r.code, 128);
+}

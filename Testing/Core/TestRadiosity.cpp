@@ -1,0 +1,303 @@
+#include "Error.h"
+#include "FormFactor.h"
+#include "Meshing.h"
+#include "Radiosity.h"
+#include "TestScenes.h"
+#include <gtest/gtest.h>
+#include <cmath>
+#include <map>
+
+using namespace rg;
+using namespace rgtest;
+
+namespace {
+// Sum of F*vis over the links of element e and of all its ancestors: the closure of the
+// hierarchical operator at e. In a closed empty box it is 1 up to quadrature error.
+double closure(const RadiositySolver& s, int e) {
+  double c = 0;
+  for (int a = e; a >= 0; a = s.elements()[a].parent) {
+    auto [b, end] = s.linksOf(a);
+    for (auto* l = b; l != end; ++l) c += l->transport();
+  }
+  return c;
+}
+
+RadiosityOptions fastOptions() {
+  RadiosityOptions o;
+  o.eps = 1e-3;
+  o.tolerance = 1e-10;
+  o.maxIterations = 2000;
+  return o;
+}
+} // namespace
+
+// Furnace, uniform emission, patch-level links: a closed box with reflectance rho and emission
+// E everywhere has L = E/(1 - rho) on every element. All links of a receiver use the same
+// quadrature points, where the exact point form factors to the other faces sum to 1, so
+// closure holds to rounding and the answer is exact up to the stopping tolerance
+// (relative change 1e-14 left: < 1e-13 relative with the geometric tail rho/(1-rho)).
+TEST(Radiosity, FurnaceUniformEmissionPatchLevel) {
+  const double rho = 0.6, E = 2.0;
+  PatchMesh mesh = meshScene(uniformBox(rho, E, 3.0, Vec3(-1, 2, 5)));
+  RadiosityOptions o = fastOptions();
+  o.eps = 1e30;
+  o.tolerance = 1e-14;
+  RadiositySolver s(mesh, o);
+  s.solve();
+  ASSERT_TRUE(s.stats().converged);
+  ASSERT_EQ(s.stats().elements, 6);
+  for (const auto& el : s.elements())
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(el.L[c], E / (1 - rho), 1e-12 * E / (1 - rho));
+}
+
+// Furnace, uniform emission, refined hierarchy. A leaf gathers over its own links and its
+// ancestors' links, whose form factors are averages over the larger ancestor: the closure
+// C_e of the hierarchical operator at a leaf is no longer exactly 1 (that is the
+// discretisation error of hierarchical radiosity, largest in corners, and the final gather
+// removes it). The maximum principle bounds every leaf by E/(1 - rho*Cmin) .. E/(1 - rho*Cmax),
+// with C measured from the link store: this checks gather and push-pull exactly. The
+// area-weighted mean must approach E/(1-rho) as eps falls.
+TEST(Radiosity, FurnaceUniformEmissionRefined) {
+  const double rho = 0.6, E = 2.0;
+  PatchMesh mesh = meshScene(uniformBox(rho, E, 3.0, Vec3(-1, 2, 5)));
+  double meanDev[2];
+  int k = 0;
+  for (double eps : {1e-3, 1e-4}) {
+    RadiosityOptions o = fastOptions();
+    o.eps = eps;
+    RadiositySolver s(mesh, o);
+    s.solve();
+    ASSERT_TRUE(s.stats().converged);
+    ASSERT_GT(s.stats().elements, 6);
+    double cmin = 1e9, cmax = -1e9, mean = 0, area = 0;
+    for (size_t e = 0; e < s.elements().size(); ++e) {
+      const Element& el = s.elements()[e];
+      if (!el.isLeaf()) continue;
+      double c = closure(s, static_cast<int>(e));
+      cmin = std::min(cmin, c);
+      cmax = std::max(cmax, c);
+      mean += el.L.r * el.area;
+      area += el.area;
+    }
+    ASSERT_LT(rho * cmax, 1.0);
+    const double lo = E / (1 - rho * cmin), hi = E / (1 - rho * cmax);
+    const double tol = 1e-8 * hi;  // stopped at relative change 1e-10
+    for (const auto& el : s.elements()) {
+      if (!el.isLeaf()) continue;
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_GE(el.L[c], lo - tol);
+        EXPECT_LE(el.L[c], hi + tol);
+      }
+    }
+    meanDev[k++] = std::abs(mean / area - E / (1 - rho)) / (E / (1 - rho));
+  }
+  EXPECT_LT(meanDev[0], 1e-2);
+  EXPECT_LT(meanDev[1], meanDev[0]);
+}
+
+// Furnace, uneven emission: only one face emits. Summing L_i = E_i + rho sum_j F_ij L_j over
+// the faces with weights A_i gives (1-rho) sum A L = sum A E + rho sum_j A_j L_j (c_j - 1),
+// with the column closure c_j = sum_i A_i F_ij / A_j (= 1 with reciprocity and closure). So
+// the area-weighted mean is mean(E)/(1-rho) within rho/(1-rho) * max|c_j - 1| * max L,
+// measured here from the links (patch level: the form factors' quadrature error only).
+TEST(Radiosity, FurnaceUnevenEmissionMean) {
+  const double rho = 0.5;
+  Scene sc;
+  int dark = addMaterial(sc, RGB(rho), RGB(0.0));
+  int lit = addMaterial(sc, RGB(rho), RGB(3.0, 1.5, 0.75));
+  const int mats[6] = {dark, dark, lit, dark, dark, dark};
+  PatchMesh mesh = meshScene(closedBox(1.0, Vec3(0.0), mats, sc));
+  RadiosityOptions o = fastOptions();
+  o.eps = 1e30;
+  o.tolerance = 1e-14;
+  RadiositySolver s(mesh, o);
+  s.solve();
+  ASSERT_TRUE(s.stats().converged);
+  std::vector<double> col(6, 0.0);
+  for (const auto& l : s.links()) col[l.source] += s.elements()[l.receiver].area * l.transport();
+  double defect = 0;
+  for (int j = 0; j < 6; ++j) defect = std::max(defect, std::abs(col[j] / s.elements()[j].area - 1));
+  EXPECT_LT(defect, 1e-2);  // order-3 quadrature next to shared edges
+  RGB sum(0.0), maxL(0.0);
+  double area = 0;
+  for (const auto& el : s.elements()) {
+    sum += el.L * el.area;
+    area += el.area;
+    for (int c = 0; c < 3; ++c) maxL[c] = std::max(maxL[c], el.L[c]);
+  }
+  const RGB meanE = RGB(3.0, 1.5, 0.75) * (1.0 / 6.0);
+  for (int c = 0; c < 3; ++c) {
+    double expect = meanE[c] / (1 - rho);
+    EXPECT_NEAR(sum[c] / area, expect, rho / (1 - rho) * defect * maxL[c] + 1e-12);
+  }
+  // The emitting face is brighter than the rest, so the solution is really uneven.
+  EXPECT_GT(s.elements()[2].L.r, 2.0 * s.elements()[0].L.r);
+}
+
+// Reciprocity of the link estimates: where both (r<-s) and (s<-r) exist, A_r F_rs = A_s F_sr
+// up to the quadrature error of each, estimated as |F(order q) - F(order 8)|.
+TEST(Radiosity, LinkReciprocity) {
+  PatchMesh mesh = meshScene(uniformBox(0.5, 1.0));
+  RadiosityOptions o = fastOptions();
+  RadiositySolver s(mesh, o);
+  s.solve();
+  const auto& el = s.elements();
+  std::map<std::pair<int, int>, const Link*> byPair;
+  for (const auto& l : s.links()) byPair[{l.receiver, l.source}] = &l;
+  int checked = 0;
+  for (const auto& [k, l] : byPair) {
+    auto it = byPair.find({k.second, k.first});
+    if (it == byPair.end() || k.first > k.second) continue;
+    const Link* m = it->second;
+    const Element& r = el[l->receiver];
+    const Element& q = el[l->source];
+    double errR = std::abs(l->F - formFactorPolygonPolygon(r.poly, q.poly, 8));
+    double errQ = std::abs(m->F - formFactorPolygonPolygon(q.poly, r.poly, 8));
+    double lhs = r.area * l->F, rhs = q.area * m->F;
+    EXPECT_NEAR(lhs, rhs, 2 * (r.area * errR + q.area * errQ) + 1e-14 * (lhs + rhs));
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+// Reciprocity of the visibility estimates through a blocker: both directions' visibility
+// estimates agree within their sampling error (16 stratified rays each; binomial bound,
+// 4 sigma, on the difference of two estimates).
+TEST(Radiosity, VisibilityReciprocityWithinSamplingError) {
+  Scene sc = uniformBox(0.5, 0.0);
+  addQuad(sc, Vec3(0.3, 0.3, 0.5), Vec3(0.7, 0.3, 0.5), Vec3(0.7, 0.7, 0.5), Vec3(0.3, 0.7, 0.5), 0);
+  sc.materials[0].emission = RGB(1.0);
+  PatchMesh mesh = meshScene(sc);
+  RadiosityOptions o = fastOptions();
+  o.eps = 1e9;  // no refinement: patch-level links only
+  RadiositySolver s(mesh, o);
+  s.solve();
+  std::map<std::pair<int, int>, const Link*> byPair;
+  for (const auto& l : s.links()) byPair[{l.receiver, l.source}] = &l;
+  const Link* fc = byPair.at({4, 5});  // z=0 floor <- z=1 ceiling, through the blocker
+  const Link* cf = byPair.at({5, 4});
+  EXPECT_EQ(fc->cls, VisClass::Partial);
+  EXPECT_EQ(cf->cls, VisClass::Partial);
+  double v = 0.5 * (fc->vis + cf->vis);
+  EXPECT_NEAR(fc->vis, cf->vis, 4 * std::sqrt(2 * v * (1 - v) / 16) + 1e-9);
+  EXPECT_LT(v, 0.95);
+}
+
+// Convergence and energy balance: in a closed box every watt emitted is absorbed, so at
+// convergence sum (1 - rho) * pi * Lin * A over the leaves equals the emitted power, up to
+// the closure error (< 5e-3, see above) and the stopping tolerance. Stopping at a relative
+// change r leaves at most r * rho/(1 - rho) of the power to come (geometric series).
+TEST(Radiosity, ConvergenceAndEnergyBalance) {
+  Scene sc;
+  int a = addMaterial(sc, RGB(0.7, 0.5, 0.3), RGB(0.0));
+  int b = addMaterial(sc, RGB(0.2, 0.4, 0.6), RGB(0.0));
+  int lit = addMaterial(sc, RGB(0.5), RGB(5.0, 4.0, 3.0));
+  const int mats[6] = {a, b, a, lit, b, a};
+  PatchMesh mesh = meshScene(closedBox(1.0, Vec3(0.0), mats, sc));
+  RadiosityOptions o = fastOptions();
+  RadiositySolver fine(mesh, o);
+  fine.solve();
+  ASSERT_TRUE(fine.stats().converged);
+  EXPECT_LT(fine.stats().lastRelChange, o.tolerance);
+
+  // Energy balance, per channel.
+  const auto& el = fine.elements();
+  RGB absorbed(0.0), emitted(0.0);
+  for (size_t e = 0; e < el.size(); ++e) {
+    if (!el[e].isLeaf()) continue;
+    RGB in(0.0);
+    for (int p = static_cast<int>(e); p >= 0; p = el[p].parent) in += el[p].Lin;
+    // Push-pull identity at a leaf: L = Le + rho * (gathered irradiance / pi), exactly.
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(el[e].L[c], el[e].Le[c] + el[e].rho[c] * in[c], 1e-12);
+    absorbed += (RGB(1.0) - el[e].rho) * in * (M_PI * el[e].area);
+    emitted += el[e].Le * (M_PI * el[e].area);
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(absorbed[c], emitted[c], 1e-2 * emitted[c]);
+
+  // Stopping early: the total power is short by at most r * rho/(1-rho) (rho max 0.7).
+  RadiosityOptions loose = o;
+  loose.tolerance = 1e-3;
+  RadiositySolver coarse(mesh, loose);
+  coarse.solve();
+  const double Pf = fine.stats().totalPower, Pc = coarse.stats().totalPower;
+  EXPECT_LE(Pc, Pf * (1 + 1e-9));
+  // Different refinement (the coarse solution refines with less converged brightness) adds
+  // a discretisation difference; allow the closure error on top.
+  EXPECT_NEAR(Pc, Pf, Pf * (1e-3 * 0.7 / 0.3 + 5e-3));
+}
+
+// Determinism: the same seed gives a bit-identical solution with 1 and 2 threads.
+TEST(Radiosity, DeterministicAcrossThreadCounts) {
+  Scene sc = uniformBox(0.5, 0.0);
+  addQuad(sc, Vec3(0.3, 0.3, 0.5), Vec3(0.7, 0.3, 0.5), Vec3(0.7, 0.7, 0.5), Vec3(0.3, 0.7, 0.5), 0);
+  sc.materials.push_back({"light", RGB(0.5), RGB(10.0)});
+  sc.faces[3].material = 1;
+  PatchMesh mesh = meshScene(sc);
+  RadiosityOptions o = fastOptions();
+  o.eps = 2e-4;
+  o.threads = 1;
+  RadiositySolver s1(mesh, o);
+  s1.solve();
+  o.threads = 2;
+  RadiositySolver s2(mesh, o);
+  s2.solve();
+  ASSERT_EQ(s1.elements().size(), s2.elements().size());
+  ASSERT_EQ(s1.links().size(), s2.links().size());
+  for (size_t i = 0; i < s1.elements().size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(s1.elements()[i].L[c], s2.elements()[i].L[c]);
+  for (size_t i = 0; i < s1.links().size(); ++i) {
+    ASSERT_EQ(s1.links()[i].F, s2.links()[i].F);
+    ASSERT_EQ(s1.links()[i].vis, s2.links()[i].vis);
+  }
+  // A different seed changes the visibility estimates of partial links.
+  o.seed = 99;
+  RadiositySolver s3(mesh, o);
+  s3.solve();
+  bool differs = s3.links().size() != s1.links().size();
+  for (size_t i = 0; !differs && i < s1.links().size(); ++i) differs = s1.links()[i].vis != s3.links()[i].vis;
+  EXPECT_TRUE(differs);
+}
+
+// A scene without emitters is valid and solves to black.
+TEST(Radiosity, NoEmitterSolvesToBlack) {
+  PatchMesh mesh = meshScene(uniformBox(0.5, 0.0));
+  RadiositySolver s(mesh, fastOptions());
+  s.solve();
+  EXPECT_FALSE(s.stats().hasEmitter);
+  EXPECT_EQ(s.stats().emittedPower, 0.0);
+  for (const auto& el : s.elements()) EXPECT_EQ(el.L.sum(), 0.0);
+}
+
+TEST(Radiosity, BadOptionsAreErrors) {
+  PatchMesh mesh = meshScene(uniformBox(0.5, 1.0));
+  RadiosityOptions o;
+  o.eps = -1;
+  EXPECT_THROW(RadiositySolver(mesh, o), Error);
+  o = RadiosityOptions();
+  o.eps = std::nan("");
+  EXPECT_THROW(RadiositySolver(mesh, o), Error);
+  o = RadiosityOptions();
+  o.visRays = 0;
+  EXPECT_THROW(RadiositySolver(mesh, o), Error);
+}
+
+// Refinement follows brightness: with a small light, the elements linked to it refine more
+// deeply than the patch-level links of dark pairs, and a smaller eps gives more elements.
+TEST(Radiosity, RefinementIsBrightnessWeighted) {
+  Scene sc = uniformBox(0.5, 0.0);
+  sc.materials.push_back({"light", RGB(0.5), RGB(0.0)});
+  const Vec3 below(0.5, 0.0, 0.5);
+  addQuad(sc, Vec3(0.4, 0.999, 0.4), Vec3(0.6, 0.999, 0.4), Vec3(0.6, 0.999, 0.6), Vec3(0.4, 0.999, 0.6), 1,
+          &below);
+  sc.materials[1].emission = RGB(50.0);
+  PatchMesh mesh = meshScene(sc);
+  RadiosityOptions o = fastOptions();
+  o.eps = 1e-3;
+  RadiositySolver a(mesh, o);
+  a.solve();
+  o.eps = 1e-4;
+  RadiositySolver b(mesh, o);
+  b.solve();
+  EXPECT_GT(b.stats().elements, a.stats().elements);
+  EXPECT_GT(b.stats().links, a.stats().links);
+}

@@ -1,0 +1,53 @@
+#pragma once
+// Small scenes built in memory for the tests.
+#include "Scene.h"
+#include <cstdio>
+#include <utility>
+#include <filesystem>
+#include <string>
+
+namespace rgtest {
+
+inline int addMaterial(rg::Scene& s, rg::RGB rho, rg::RGB le, const std::string& name = "") {
+  s.materials.push_back({name.empty() ? "m" + std::to_string(s.materials.size()) : name, rho, le});
+  return static_cast<int>(s.materials.size()) - 1;
+}
+
+inline void addQuad(rg::Scene& s, rg::Vec3 a, rg::Vec3 b, rg::Vec3 c, rg::Vec3 d, int mat,
+                    const rg::Vec3* facing = nullptr) {
+  // With `facing`, the vertex order is flipped if needed so that the normal points to it.
+  if (facing && glm::dot(glm::cross(b - a, c - a), *facing - a) < 0) std::swap(b, d);
+  int base = static_cast<int>(s.vertices.size());
+  s.vertices.insert(s.vertices.end(), {a, b, c, d});
+  s.faces.push_back({{base, base + 1, base + 2, base + 3}, mat, 0});
+}
+
+/// Axis-aligned box [o, o+size]^3 with all six faces facing inwards; material per face
+/// (order: x=0, x=1, y=0, y=1, z=0, z=1).
+inline rg::Scene closedBox(double size, rg::Vec3 o, const int mats[6], rg::Scene s = {}) {
+  using rg::Vec3;
+  auto P = [&](double x, double y, double z) { return o + size * Vec3(x, y, z); };
+  const Vec3 c = P(0.5, 0.5, 0.5);  // every face faces the centre
+  addQuad(s, P(0, 0, 0), P(0, 0, 1), P(0, 1, 1), P(0, 1, 0), mats[0], &c);  // x=0
+  addQuad(s, P(1, 0, 0), P(1, 1, 0), P(1, 1, 1), P(1, 0, 1), mats[1], &c);  // x=1
+  addQuad(s, P(0, 0, 0), P(1, 0, 0), P(1, 0, 1), P(0, 0, 1), mats[2], &c);  // y=0
+  addQuad(s, P(0, 1, 0), P(0, 1, 1), P(1, 1, 1), P(1, 1, 0), mats[3], &c);  // y=1
+  addQuad(s, P(0, 0, 0), P(0, 1, 0), P(1, 1, 0), P(1, 0, 0), mats[4], &c);  // z=0
+  addQuad(s, P(0, 0, 1), P(1, 0, 1), P(1, 1, 1), P(0, 1, 1), mats[5], &c);  // z=1
+  return s;
+}
+
+inline rg::Scene uniformBox(double rho, double le, double size = 1.0, rg::Vec3 o = rg::Vec3(0.0)) {
+  rg::Scene s;
+  int m = addMaterial(s, rg::RGB(rho), rg::RGB(le));
+  const int mats[6] = {m, m, m, m, m, m};
+  return closedBox(size, o, mats, s);
+}
+
+inline std::string tempPath(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / "radgather-tests";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+} // namespace rgtest

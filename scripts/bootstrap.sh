@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Idempotent set-up of every RadGather dependency from Debian 12 packages.
+# Safe to call on every build: it returns at once when everything is present.
+set -euo pipefail
+
+PKGS=(
+  build-essential cmake ninja-build ccache pkg-config
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libembree-dev libtbb-dev
+  libopenexr-dev libimath-dev
+  libglm-dev libtinyobjloader-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libpng-dev zlib1g-dev
+  paraview-dev python3-paraview paraview
+  python3-numpy python3-matplotlib python3-pytest python3-venv python3-pip
+  xvfb xauth
+)
+
+missing=()
+for p in "${PKGS[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "[bootstrap] installing ${#missing[@]} Debian packages: ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/tmp/radgather-apt.log 2>&1 || {
+    echo "[bootstrap] apt-get install failed; last lines of /tmp/radgather-apt.log:" >&2
+    tail -n 30 /tmp/radgather-apt.log >&2
+    exit 1
+  }
+else
+  echo "[bootstrap] all Debian packages present"
+fi
