@@ -122,8 +122,9 @@ void RadiositySolver::evaluateLink(Link& l) const {
     // The random pairs all missed the mutually visible part: fall back to the centroids.
     Vec3 x = r.poly.centroid(), y = s.poly.centroid();
     bool v = rays_->visible(x, r.normal, y, s.normal);
+    // One ray says little: the pair stays 'partial' (refinable, re-tested) either way.
     l.vis = v ? 1.0f : 0.0f;
-    l.cls = v ? VisClass::Partial : VisClass::Occluded;
+    l.cls = VisClass::Partial;
     return;
   }
   l.vis = static_cast<float>(wvis / wsum);
@@ -162,7 +163,7 @@ void RadiositySolver::buildInitialLinks() {
   evaluate(cand);
   links_.clear();
   for (auto& l : cand) {
-    if (l.cls == VisClass::Occluded) { stats_.linksOccludedDropped++; continue; }
+    if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
     links_.push_back(l);
   }
   stats_.shadowRays = rays_->counters().shadow.load();
@@ -223,7 +224,10 @@ void RadiositySolver::refinePass(bool& changed) {
   while (!work.empty()) {
     std::vector<Link> pending;
     for (const Link& l : work) {
-      if (l.cls == VisClass::Occluded || !(l.F > 0)) { stats_.linksOccludedDropped++; continue; }
+      if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
+      // Occluded links carry nothing in the solver but stay in the store: the final gather
+      // keeps a small defensive probability for them (16 rays may miss a gap).
+      if (l.cls == VisClass::Occluded) { keep.push_back(l); continue; }
       const Element& r = elements_[l.receiver];
       const Element& s = elements_[l.source];
       const double dF = opt_.oracle == RadiosityOptions::Oracle::BFA || l.cls != VisClass::Full
@@ -347,8 +351,10 @@ void RadiositySolver::solve() {
     if (e.isLeaf()) stats_.leaves++;
     stats_.maxLevel = std::max(stats_.maxLevel, e.level);
   }
-  stats_.linksFull = stats_.linksPartial = 0;
-  for (const auto& l : links_) (l.cls == VisClass::Full ? stats_.linksFull : stats_.linksPartial)++;
+  stats_.linksFull = stats_.linksPartial = stats_.linksOccluded = 0;
+  for (const auto& l : links_)
+    (l.cls == VisClass::Full ? stats_.linksFull
+                             : (l.cls == VisClass::Partial ? stats_.linksPartial : stats_.linksOccluded))++;
   stats_.linkStoreBytes = double(links_.capacity() * sizeof(Link) + linkOffset_.capacity() * sizeof(int));
   stats_.elementStoreBytes = double(elements_.capacity() * sizeof(Element));
   stats_.shadowRays = rays_->counters().shadow.load();

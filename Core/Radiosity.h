@@ -68,7 +68,8 @@ struct RadiosityOptions {
 
 struct RadiosityStats {
   int patches = 0, elements = 0, leaves = 0, links = 0, maxLevel = 0;
-  int linksFull = 0, linksPartial = 0, linksOccludedDropped = 0;
+  int linksFull = 0, linksPartial = 0, linksOccluded = 0;  ///< links kept, by class
+  int linksZeroDropped = 0;  ///< candidate links dropped because their form factor is 0
   int iterations = 0, refinePasses = 0;
   uint64_t shadowRays = 0, formFactors = 0;
   double linkStoreBytes = 0, elementStoreBytes = 0;

@@ -23,10 +23,10 @@ std::string summaryText(const SolveReport& r) {
                 m.droppedSelfIntersecting);
   o << buf;
   std::snprintf(buf, sizeof buf,
-                "  hierarchy %d elements (%d leaves, max level %d), %d links (%d full, %d partial;"
-                " %d occluded dropped)\n",
+                "  hierarchy %d elements (%d leaves, max level %d), %d links (%d full, %d partial,"
+                " %d occluded; %d with zero form factor dropped)\n",
                 s.elements, s.leaves, s.maxLevel, s.links, s.linksFull, s.linksPartial,
-                s.linksOccludedDropped);
+                s.linksOccluded, s.linksZeroDropped);
   o << buf;
   std::snprintf(buf, sizeof buf,
                 "  solve     %d iterations over %d refine passes, last relative change %.2e (%s),"
@@ -71,7 +71,8 @@ std::string statsJson(const SolveReport& r) {
                     {"links", s.links},
                     {"links_full", s.linksFull},
                     {"links_partial", s.linksPartial},
-                    {"links_occluded_dropped", s.linksOccludedDropped},
+                    {"links_occluded", s.linksOccluded},
+                    {"links_zero_dropped", s.linksZeroDropped},
                     {"iterations", s.iterations},
                     {"refine_passes", s.refinePasses},
                     {"converged", s.converged},

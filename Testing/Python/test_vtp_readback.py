@@ -46,4 +46,8 @@ def test_cornell_elements_and_links_read_back():
         ff = vtk_to_numpy(links.GetCellData().GetArray("FormFactor"))
         vis = vtk_to_numpy(links.GetCellData().GetArray("Visibility"))
         assert ((ff > 0) & (ff <= 1)).all()
-        assert ((vis > 0) & (vis <= 1)).all()
+        cls = vtk_to_numpy(links.GetCellData().GetArray("VisClass"))
+        assert ((vis >= 0) & (vis <= 1)).all()
+        # Class and visibility agree: full links see everything, occluded ones nothing.
+        assert (vis[cls == 0] == 1).all() and (vis[cls == 2] == 0).all()
+        assert (cls == 1).any() and (cls == 2).any()
