@@ -1,6 +1,9 @@
 // radgather: command-line front end of the RadGather Core.
-//   radgather solve SCENE [--eps E] [--out elements.vtp] [--stats stats.json] ...
+//   radgather solve  SCENE [--eps E] [--out elements.vtp] [--stats stats.json] ...
+//   radgather render SCENE [--estimator links] [--method B] [--spp N] --out image.exr ...
 #include "Error.h"
+#include "Gather.h"
+#include "Image.h"
 #include "Meshing.h"
 #include "Radiosity.h"
 #include "Scene.h"
@@ -8,26 +11,43 @@
 #include "VtpWriter.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <tbb/info.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <unistd.h>
 
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-struct SolveArgs {
+struct CommonArgs {
   std::string scene;
-  std::string out = "elements.vtp";
-  std::string links;
-  std::string stats;
   double patchSize = 0;
   bool quiet = false;
   rg::RadiosityOptions ro;
+};
+
+struct SolveArgs {
+  std::string out = "elements.vtp";
+  std::string links;
+  std::string stats;
+};
+
+struct RenderArgs {
+  std::string out;
+  std::string png;  // default: out with .png
+  std::string stats;
+  std::string elements;
+  std::vector<double> camera;  // 10 numbers
+  std::vector<int> size{256, 256};
+  std::string estimator = "links", method = "B", colour = "balance";
+  int spp = 16;
+  double exposure = NAN;
 };
 
 // One progress line on stderr, rewritten in place when stderr is a terminal.
@@ -36,90 +56,214 @@ public:
   explicit ProgressLine(bool on) : on_(on), tty_(isatty(2)) {}
   bool operator()(double f, const char* phase) {
     if (!on_) return true;
+    std::lock_guard<std::mutex> lock(m_);
     int pct = int(f * 100 + 0.5);
     if (phase == last_ && pct == lastPct_) return true;
     if (!tty_ && phase == last_ && pct < lastPct_ + 25 && pct != 100) return true;
     last_ = phase;
     lastPct_ = pct;
-    std::fprintf(stderr, tty_ ? "\r  [%3d%%] %-20s" : "  [%3d%%] %s\n", pct, phase);
-    if (tty_ && pct == 100) std::fprintf(stderr, "\n");
+    if (tty_) {
+      int bar = pct / 5;
+      std::fprintf(stderr, "\r  %-14s [%-20.*s] %3d%%", phase, bar, "####################", pct);
+      if (pct == 100) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "  %-14s %3d%%\n", phase, pct);
+    }
     std::fflush(stderr);
     return true;
   }
 private:
   bool on_, tty_;
+  std::mutex m_;
   std::string last_;
   int lastPct_ = -1;
 };
 
-int runSolve(SolveArgs& a) {
+struct Solved {
+  rg::Scene scene;
+  rg::PatchMesh mesh;
+  std::unique_ptr<rg::RadiositySolver> solver;
   rg::SolveReport rep;
-  rep.scene = a.scene;
-  rep.threads = a.ro.threads > 0 ? a.ro.threads : tbb::info::default_concurrency();
+};
+
+void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s) {
+  s.rep.scene = a.scene;
+  s.rep.threads = a.ro.threads > 0 ? a.ro.threads : tbb::info::default_concurrency();
   auto t = Clock::now();
-  rg::Scene scene = rg::loadObj(a.scene);
-  rep.timeLoad = since(t);
+  s.scene = rg::loadObj(a.scene);
+  s.rep.timeLoad = since(t);
   t = Clock::now();
   rg::MeshOptions mo;
   mo.maxEdge = a.patchSize;
-  rg::PatchMesh mesh = rg::meshScene(scene, mo);
-  rep.timeMesh = since(t);
-  ProgressLine progress(!a.quiet);
+  s.mesh = rg::meshScene(s.scene, mo);
+  s.rep.timeMesh = since(t);
   a.ro.progress = [&](double f, const char* ph) { return progress(f, ph); };
-  rg::RadiositySolver solver(mesh, a.ro);
-  solver.solve();
-  t = Clock::now();
-  if (!a.out.empty()) { rg::writeElementsVtp(a.out, solver); rep.elementsFile = a.out; }
-  if (!a.links.empty()) { rg::writeLinksVtp(a.links, solver); rep.linksFile = a.links; }
-  rep.timeWrite = since(t);
-  rep.mesh = &mesh.report;
-  rep.radiosity = &solver.stats();
-  rep.options = &a.ro;
-  rep.statsFile = a.stats;
-  if (!a.stats.empty()) rg::writeTextFile(a.stats, rg::statsJson(rep));
-  std::cout << rg::summaryText(rep);
+  s.solver = std::make_unique<rg::RadiositySolver>(s.mesh, a.ro);
+  s.solver->solve();
+  s.rep.mesh = &s.mesh.report;
+  s.rep.radiosity = &s.solver->stats();
+  s.rep.options = &a.ro;
+}
+
+int runSolve(CommonArgs& c, SolveArgs& a) {
+  ProgressLine progress(!c.quiet);
+  Solved s;
+  loadAndSolve(c, progress, s);
+  auto t = Clock::now();
+  if (!a.out.empty()) { rg::writeElementsVtp(a.out, *s.solver); s.rep.elementsFile = a.out; }
+  if (!a.links.empty()) { rg::writeLinksVtp(a.links, *s.solver); s.rep.linksFile = a.links; }
+  s.rep.timeWrite = since(t);
+  s.rep.statsFile = a.stats;
+  if (!a.stats.empty()) rg::writeTextFile(a.stats, rg::statsJson(s.rep));
+  std::cout << rg::summaryText(s.rep);
   return 0;
+}
+
+int runRender(CommonArgs& c, RenderArgs& a) {
+  rg::GatherOptions go;
+  go.estimator = rg::parseEstimator(a.estimator);
+  go.method = rg::parseMethod(a.method);
+  go.colour = rg::parseColour(a.colour);
+  go.spp = a.spp;
+  go.seed = c.ro.seed;
+  go.threads = c.ro.threads;
+  if (a.size.size() != 2) throw rg::Error("--size takes W H");
+  go.width = a.size[0];
+  go.height = a.size[1];
+  ProgressLine progress(!c.quiet);
+  Solved s;
+  loadAndSolve(c, progress, s);
+  if (!a.camera.empty()) {
+    if (a.camera.size() != 10) throw rg::Error("--camera takes 10 numbers: eye(3) target(3) up(3) fovy");
+    for (double v : a.camera)
+      if (!std::isfinite(v)) throw rg::Error("--camera: numbers must be finite");
+    go.camera.eye = rg::Vec3(a.camera[0], a.camera[1], a.camera[2]);
+    go.camera.target = rg::Vec3(a.camera[3], a.camera[4], a.camera[5]);
+    go.camera.up = rg::Vec3(a.camera[6], a.camera[7], a.camera[8]);
+    go.camera.fovyDeg = a.camera[9];
+  } else if (s.scene.camera) {
+    go.camera = *s.scene.camera;
+  } else {
+    throw rg::Error("the scene has no camera: give --camera");
+  }
+  go.progress = [&](double f) { return progress(f, "gather"); };
+  rg::Gatherer g(*s.solver, go);
+  rg::Image img = g.render();
+  auto t = Clock::now();
+  rg::writeExr(a.out, img);
+  std::string png = a.png;
+  if (png.empty()) png = std::filesystem::path(a.out).replace_extension(".png").string();
+  double ev = std::isfinite(a.exposure) ? a.exposure : rg::autoExposure(img);
+  if (png != "none") rg::writePng(png, img, ev);
+  if (!a.elements.empty()) rg::writeElementsVtp(a.elements, *s.solver);
+  s.rep.timeWrite = since(t);
+
+  const rg::GatherStats& gs = g.stats();
+  std::cout << rg::summaryText(s.rep);
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "  gather    %s%s%s%s, %dx%d, %d spp: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
+                " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
+                "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
+                "  wrote     %s%s%s\n",
+                rg::estimatorName(go.estimator),
+                go.estimator == rg::Estimator::LinkImportance ? " method " : "",
+                go.estimator == rg::Estimator::LinkImportance ? rg::methodName(go.method) : "",
+                go.estimator == rg::Estimator::LinkImportance
+                    ? (go.colour == rg::ColourMode::Sum ? " colour sum" : " colour balance") : "",
+                go.width, go.height, go.spp, gs.timeRender, gs.mraysPerSec,
+                (unsigned long long)gs.cameraRays, (unsigned long long)gs.shadowRays,
+                (unsigned long long)gs.hemisphereRays, gs.raysPerSample(),
+                (unsigned long long)gs.tablesBuilt, gs.tableBytes / 1048576.0, gs.mean.r, gs.mean.g,
+                gs.mean.b, gs.meanStdErr, a.out.c_str(), png == "none" ? "" : ", ",
+                png == "none" ? "" : png.c_str());
+  std::cout << buf;
+  if (!a.stats.empty()) {
+    nlohmann::json j = nlohmann::json::parse(rg::statsJson(s.rep));
+    j["gather"] = {{"estimator", rg::estimatorName(go.estimator)},
+                   {"method", rg::methodName(go.method)},
+                   {"colour", rg::colourName(go.colour)},
+                   {"width", go.width},
+                   {"height", go.height},
+                   {"spp", go.spp},
+                   {"seed", go.seed},
+                   {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
+                   {"rays_per_sample", gs.raysPerSample()},
+                   {"mrays_per_s", gs.mraysPerSec},
+                   {"tables_built", gs.tablesBuilt},
+                   {"table_bytes", gs.tableBytes},
+                   {"mean_radiance", {gs.mean.r, gs.mean.g, gs.mean.b}},
+                   {"mean_std_error", gs.meanStdErr}};
+    j["time_s"]["render"] = gs.timeRender;
+    j["files"]["image"] = a.out;
+    j["files"]["png"] = png;
+    rg::writeTextFile(a.stats, j.dump(2) + "\n");
+  }
+  return 0;
+}
+
+void addCommon(CLI::App* c, CommonArgs& a) {
+  c->add_option("scene", a.scene, "OBJ scene (Kd = reflectance, Ke = emitted radiance)")->required();
+  c->add_option("--eps", a.ro.eps, "refinement threshold, relative to the emitted power")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--patch-size", a.patchSize, "longest patch edge in scene units (0: as input)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  c->add_option("--min-area", a.ro.minAreaRel, "smallest element area, relative to the scene area")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  c->add_option("--vis-rays", a.ro.visRays, "shadow rays per link")->check(CLI::Range(1, 255))->capture_default_str();
+  c->add_option("--quad-order", a.ro.quadOrder, "Gauss points per dimension for form factors")
+      ->check(CLI::Range(1, 8))->capture_default_str();
+  c->add_option("--oracle", a.ro.oracle, "refinement oracle: bfa (F*B*A) or spread")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, rg::RadiosityOptions::Oracle>{
+              {"bfa", rg::RadiosityOptions::Oracle::BFA}, {"spread", rg::RadiosityOptions::Oracle::Spread}},
+          CLI::ignore_case));
+  c->add_option("--tol", a.ro.tolerance, "relative change of total power to stop at")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--seed", a.ro.seed, "random seed")->capture_default_str();
+  c->add_option("--threads", a.ro.threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  c->add_flag("--quiet", a.quiet, "no progress bar");
 }
 } // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"RadGather: hierarchical radiosity with a Monte Carlo final gather"};
   app.require_subcommand(1);
+  CommonArgs common;
   SolveArgs sa;
+  RenderArgs ra;
   auto* solve = app.add_subcommand("solve", "Mesh and solve a scene with hierarchical radiosity");
-  solve->add_option("scene", sa.scene, "OBJ scene (Kd = reflectance, Ke = emitted radiance)")->required();
-  solve->add_option("--eps", sa.ro.eps, "refinement threshold, relative to the emitted power")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  addCommon(solve, common);
   solve->add_option("--out", sa.out, "elements .vtp (empty: none)")->capture_default_str();
   solve->add_option("--links", sa.links, "links .vtp (lines receiver -> source)");
   solve->add_option("--stats", sa.stats, "stats .json with every figure of the report");
-  solve->add_option("--patch-size", sa.patchSize, "longest patch edge in scene units (0: as input)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  solve->add_option("--min-area", sa.ro.minAreaRel, "smallest element area, relative to the scene area")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  solve->add_option("--vis-rays", sa.ro.visRays, "shadow rays per link")->check(CLI::Range(1, 255))->capture_default_str();
-  solve->add_option("--quad-order", sa.ro.quadOrder, "Gauss points per dimension for form factors")
-      ->check(CLI::Range(1, 8))->capture_default_str();
-  solve->add_option("--tol", sa.ro.tolerance, "relative change of total power to stop at")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  solve->add_option("--seed", sa.ro.seed, "random seed")->capture_default_str();
-  solve->add_option("--threads", sa.ro.threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  solve->add_option("--oracle", sa.ro.oracle, "refinement oracle: bfa (F*B*A) or spread")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, rg::RadiosityOptions::Oracle>{
-              {"bfa", rg::RadiosityOptions::Oracle::BFA}, {"spread", rg::RadiosityOptions::Oracle::Spread}},
-          CLI::ignore_case));
-  solve->add_flag("--quiet", sa.quiet, "no progress line");
+
+  auto* render = app.add_subcommand("render", "Solve, then final-gather an image per pixel");
+  addCommon(render, common);
+  render->add_option("--out", ra.out, "OpenEXR image (R,G,B, StdError.R/G/B, Samples)")->required();
+  render->add_option("--png", ra.png, "sRGB preview (default: --out with .png; 'none' for no preview)");
+  render->add_option("--exposure", ra.exposure, "preview exposure in stops (default: automatic)");
+  render->add_option("--stats", ra.stats, "stats .json");
+  render->add_option("--elements", ra.elements, "also write the elements .vtp");
+  render->add_option("--camera", ra.camera, "eye(3) target(3) up(3) fovy (default: the scene's)")->expected(10);
+  render->add_option("--size", ra.size, "image width and height")->expected(2)->capture_default_str();
+  render->add_option("--spp", ra.spp, "samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  render->add_option("--estimator", ra.estimator, "hemisphere | nee | formfactors | links | flat | gouraud")
+      ->capture_default_str();
+  render->add_option("--method", ra.method, "links estimator: A area, B solid angle, C cosine box, D analytic")
+      ->capture_default_str();
+  render->add_option("--colour", ra.colour, "links estimator: sum | balance")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*solve) return runSolve(sa);
+    if (*solve) return runSolve(common, sa);
+    if (*render) return runRender(common, ra);
   } catch (const rg::Error& e) {
-    std::fprintf(stderr, "radgather: error: %s\n", e.what());
+    std::fprintf(stderr, "\nradgather: error: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "radgather: internal error: %s\n", e.what());
+    std::fprintf(stderr, "\nradgather: internal error: %s\n", e.what());
     return 3;
   }
   return 0;

@@ -4,16 +4,15 @@ set(RG_CORE_SOURCES
   SceneIO.cpp
   Meshing.cpp
   RayScene.cpp
+  Shaft.cpp
   FormFactor.cpp
   Radiosity.cpp
   VtpWriter.cpp
   Stats.cpp
+  Sampling.cpp
+  Image.cpp
+  Gather.cpp
 )
-foreach(_opt Sampling.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_opt})
-    list(APPEND RG_CORE_SOURCES ${_opt})
-  endif()
-endforeach()
 
 add_library(RadGatherCore STATIC ${RG_CORE_SOURCES})
 target_include_directories(RadGatherCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 #include "Error.h"
 #include "FormFactor.h"
 #include "RayScene.h"
+#include "Shaft.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -78,6 +79,7 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
   threshold_ *= opt_.eps;
   minArea_ = opt_.minAreaRel * totalArea;
   rays_ = std::make_unique<RayScene>(polys);
+  shaft_ = std::make_unique<ShaftTester>(polys);
 }
 
 RadiositySolver::~RadiositySolver() = default;
@@ -128,7 +130,12 @@ void RadiositySolver::evaluateLink(Link& l) const {
     return;
   }
   l.vis = static_cast<float>(wvis / wsum);
-  l.cls = seen == contrib ? VisClass::Full : (seen == 0 ? VisClass::Occluded : VisClass::Partial);
+  // 'Full' is a guarantee the final gather relies on (method D casts no ray): every ray must
+  // have passed AND the shaft between the two elements must be provably empty.
+  if (seen == contrib)
+    l.cls = shaft_->clear(r.poly, r.patch, s.poly, s.patch) ? VisClass::Full : VisClass::Partial;
+  else
+    l.cls = seen == 0 ? VisClass::Occluded : VisClass::Partial;
 }
 
 void RadiositySolver::evaluate(std::vector<Link>& links) {

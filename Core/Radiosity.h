@@ -14,7 +14,11 @@
 namespace rg {
 
 class RayScene;
+class ShaftTester;
 
+/// Full: proven unoccluded (all shadow rays passed and the shaft between the two elements is
+/// empty; sub-pairs of a full pair inherit it). Partial: anything else with some ray through.
+/// Occluded: every shadow ray was blocked (an estimate, not a proof).
 enum class VisClass : uint8_t { Full = 0, Partial = 1, Occluded = 2 };
 const char* visClassName(VisClass c);
 
@@ -98,6 +102,8 @@ public:
   const RadiosityStats& stats() const { return stats_; }
   const RayScene& rayScene() const { return *rays_; }
   const RadiosityOptions& options() const { return opt_; }
+  const PatchMesh& mesh() const { return mesh_; }
+  int patchSourceFace(int patch) const { return mesh_.patches[patch].sourceFace; }
 
   /// One gather + push-pull sweep over the current links (exposed for tests).
   double sweep();
@@ -116,6 +122,7 @@ private:
   const PatchMesh& mesh_;
   RadiosityOptions opt_;
   std::unique_ptr<RayScene> rays_;
+  std::unique_ptr<ShaftTester> shaft_;
   std::vector<Element> elements_;
   std::vector<Link> links_;
   std::vector<int> linkOffset_;

@@ -1,0 +1,559 @@
+#include "Gather.h"
+#include "Error.h"
+#include "Radiosity.h"
+#include "RayScene.h"
+#include "Sampling.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <algorithm>
+#include <chrono>
+#include <cctype>
+#include <numeric>
+#include <unordered_map>
+#include <glm/vec2.hpp>
+
+namespace rg {
+
+// ---------------------------------------------------------------------------------------------
+// Names
+// ---------------------------------------------------------------------------------------------
+const char* estimatorName(Estimator e) {
+  switch (e) {
+    case Estimator::Hemisphere: return "hemisphere";
+    case Estimator::NextEvent: return "nee";
+    case Estimator::FormFactors: return "formfactors";
+    case Estimator::LinkImportance: return "links";
+    case Estimator::RadiosityFlat: return "flat";
+    case Estimator::RadiosityGouraud: return "gouraud";
+  }
+  return "?";
+}
+const char* methodName(Method m) { return m == Method::A ? "A" : m == Method::B ? "B" : m == Method::C ? "C" : "D"; }
+const char* colourName(ColourMode c) { return c == ColourMode::Sum ? "sum" : "balance"; }
+
+static std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+Estimator parseEstimator(const std::string& s0) {
+  std::string s = lower(s0);
+  for (Estimator e : {Estimator::Hemisphere, Estimator::NextEvent, Estimator::FormFactors,
+                      Estimator::LinkImportance, Estimator::RadiosityFlat, Estimator::RadiosityGouraud})
+    if (s == estimatorName(e)) return e;
+  throw Error("unknown estimator '" + s0 + "' (hemisphere, nee, formfactors, links, flat, gouraud)");
+}
+Method parseMethod(const std::string& s0) {
+  std::string s = lower(s0);
+  if (s == "a") return Method::A;
+  if (s == "b") return Method::B;
+  if (s == "c") return Method::C;
+  if (s == "d") return Method::D;
+  throw Error("unknown method '" + s0 + "' (A, B, C, D)");
+}
+ColourMode parseColour(const std::string& s0) {
+  std::string s = lower(s0);
+  if (s == "sum") return ColourMode::Sum;
+  if (s == "balance") return ColourMode::Balance;
+  throw Error("unknown colour mode '" + s0 + "' (sum, balance)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Camera
+// ---------------------------------------------------------------------------------------------
+PinholeCamera::PinholeCamera(const Camera& c, int w, int h) : width(w), height(h) {
+  if (w < 1 || h < 1 || w > 65536 || h > 65536) throw Error("image size must be in 1..65536");
+  if (!(c.fovyDeg > 0 && c.fovyDeg < 180)) throw Error("camera field of view must be in (0,180) degrees");
+  eye = c.eye;
+  Vec3 f = c.target - c.eye;
+  if (!(glm::length(f) > 0) || !std::isfinite(glm::length(f))) throw Error("camera target equals its position");
+  forward = glm::normalize(f);
+  Vec3 r = glm::cross(forward, c.up);
+  if (!(glm::length(r) > 1e-12)) throw Error("camera up vector is parallel to the view direction");
+  right = glm::normalize(r);
+  up = glm::cross(right, forward);
+  tanHalf = std::tan(0.5 * c.fovyDeg * M_PI / 180.0);
+  aspect = double(w) / double(h);
+}
+
+Vec3 PinholeCamera::direction(double px, double py) const {
+  double sx = (2.0 * px / width - 1.0) * tanHalf * aspect;
+  double sy = (1.0 - 2.0 * py / height) * tanHalf;
+  return glm::normalize(forward + sx * right + sy * up);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per receiving leaf: the links of the leaf and of its ancestors, with alias tables
+// ---------------------------------------------------------------------------------------------
+struct Gatherer::Table {
+  std::vector<int> links;   // indices into solver.links()
+  AliasTable sum;           // P_j ~ F_j vis_j sum_c L_j^c
+  AliasTable channel[3];    // P^c_j ~ F_j vis_j L_j^c
+  RGB P;                    // sum_j F_j vis_j L_j^c
+};
+
+Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
+  if (opt_.spp < 1 || opt_.spp > 1 << 20) throw Error("samples per pixel must be in 1..1048576");
+  if (opt_.tile < 1) throw Error("tile size must be >= 1");
+  if (opt_.maxRejection < 1) throw Error("method C needs at least one try");
+  if (!(opt_.occludedWeight >= 0)) throw Error("occluded weight must be >= 0");
+  PinholeCamera check(opt_.camera, opt_.width, opt_.height);
+  (void)check;
+  const auto& el = s_.elements();
+  std::vector<double> power;
+  for (int p = 0; p < s_.stats().patches; ++p)
+    if (!el[p].Le.isBlack()) {
+      emitters_.push_back(p);
+      power.push_back(el[p].Le.sum() * el[p].area);
+    }
+  if (int(emitters_.size()) > opt_.neeSumLimit) emitterTable_ = std::make_unique<AliasTable>(power);
+  tables_.resize(el.size());
+  tableOnce_.reset(new std::once_flag[el.size()]);
+  if (opt_.estimator == Estimator::RadiosityGouraud) buildGouraud();
+}
+
+Gatherer::~Gatherer() = default;
+
+const Gatherer::Table& Gatherer::table(int leaf) const {
+  std::call_once(tableOnce_[leaf], [&] {
+    auto t = std::make_unique<Table>();
+    const auto& el = s_.elements();
+    const auto& links = s_.links();
+    for (int a = leaf; a >= 0; a = el[a].parent) {
+      auto [b, e] = s_.linksOf(a);
+      for (const Link* l = b; l != e; ++l) t->links.push_back(static_cast<int>(l - links.data()));
+    }
+    std::vector<double> w[4];
+    for (auto& v : w) v.reserve(t->links.size());
+    for (int li : t->links) {
+      const Link& l = links[li];
+      const double vw = l.vis > 0 ? double(l.vis) : opt_.occludedWeight;
+      const RGB& L = el[l.source].L;
+      double sum = 0;
+      for (int c = 0; c < 3; ++c) {
+        double wc = l.F * vw * L[c];
+        w[c].push_back(wc);
+        sum += wc;
+      }
+      w[3].push_back(sum);
+    }
+    for (int c = 0; c < 3; ++c) {
+      t->channel[c] = AliasTable(w[c]);
+      t->P[c] = t->channel[c].totalWeight();
+    }
+    t->sum = AliasTable(w[3]);
+    tablesBuilt_.fetch_add(1, std::memory_order_relaxed);
+    tableBytes_.fetch_add(t->links.size() * (sizeof(int) + 4 * (2 * sizeof(double) + sizeof(int))),
+                          std::memory_order_relaxed);
+    tables_[leaf] = std::move(t);
+  });
+  return *tables_[leaf];
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry helpers
+// ---------------------------------------------------------------------------------------------
+namespace {
+// How far inside the convex polygon y is (the smallest signed distance to an edge line, in
+// the plane with normal n): positive inside.
+double insideness(const Polygon& p, const Vec3& n, const Vec3& y) {
+  double m = HUGE_VAL;
+  for (int k = 0; k < p.n; ++k) {
+    Vec3 e = p.v[(k + 1) % p.n] - p.v[k];
+    double len = glm::length(e);
+    if (!(len > 0)) continue;
+    m = std::min(m, glm::dot(glm::cross(e, y - p.v[k]), n) / len);
+  }
+  return m;
+}
+
+// Distance along the unit direction d from x to the plane of polygon p (normal np); <= 0 if
+// the plane is not ahead.
+double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3& np) {
+  double den = glm::dot(d, np);
+  if (!(den < 0)) return 0;
+  return glm::dot(p.v[0] - x, np) / den;
+}
+} // namespace
+
+int Gatherer::locateLeaf(int e, const Vec3& y) const {
+  const auto& el = s_.elements();
+  while (!el[e].isLeaf()) {
+    int best = el[e].firstChild;
+    double bestIn = -HUGE_VAL;
+    for (int k = 0; k < 4; ++k) {
+      int c = el[e].firstChild + k;
+      double in = insideness(el[c].poly, el[c].normal, y);
+      if (in > bestIn) { bestIn = in; best = c; }
+    }
+    e = best;
+  }
+  return e;
+}
+
+RGB Gatherer::analyticTerm(const Vec3& x, const Vec3& n, int j) const {
+  const auto& el = s_.elements();
+  if (el[j].isLeaf()) return el[j].L * projectedSolidAngle(x, n, el[j].poly);
+  RGB sum(0.0);
+  for (int k = 0; k < 4; ++k) sum += analyticTerm(x, n, el[j].firstChild + k);
+  return sum;
+}
+
+RGB Gatherer::analyticIrradiance(const Vec3& x, int leaf) const {
+  const Table& t = table(leaf);
+  const Vec3& n = s_.elements()[leaf].normal;
+  RGB sum(0.0);
+  for (int li : t.links) sum += analyticTerm(x, n, s_.links()[li].source);
+  return sum;
+}
+
+// The integrand of I along a direction from x towards source element j (no visibility):
+// L~ at the point y where the direction meets j's plane, located among j's leaves; t returns
+// the distance to y.
+RGB Gatherer::sampleTerm(const Vec3& x, const Vec3& n, int j, const Vec3& dir, double& t) const {
+  const Element& e = s_.elements()[j];
+  t = planeDistance(x, dir, e.poly, e.normal);
+  if (!(t > 0)) return RGB(0.0);
+  return s_.elements()[locateLeaf(j, x + t * dir)].L;
+}
+
+// One unbiased estimate of the term integral_{A_j} L~ G dA_y for the link's source j.
+RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m, Rng& rng,
+                           uint64_t rays[3]) const {
+  const auto& el = s_.elements();
+  const Element& j = el[l.source];
+  const RayScene& rs = s_.rayScene();
+  if (m == Method::D) {
+    if (l.cls == VisClass::Full) return analyticTerm(x, n, l.source);
+    m = Method::B;  // D needs a fully visible link; otherwise sample it
+  }
+  if (m == Method::A) {
+    Vec3 y = j.poly.sampleUniform(rng.uniform(), rng.uniform());
+    Vec3 d = y - x;
+    double r2 = glm::dot(d, d);
+    if (!(r2 > 0)) return RGB(0.0);
+    double r = std::sqrt(r2);
+    double cx = glm::dot(d, n) / r, cy = -glm::dot(d, j.normal) / r;
+    if (cx <= 0 || cy <= 0) return RGB(0.0);
+    ++rays[1];
+    if (!rs.visible(x, n, y, j.normal)) return RGB(0.0);
+    return el[locateLeaf(l.source, y)].L * (j.area * cx * cy / r2);
+  }
+  if (m == Method::C) {
+    CosineBoxSampler cb(x, n, j.poly);
+    if (!cb.valid()) return RGB(0.0);  // j is behind x or below its horizon: the term is 0
+    bool accepted = false;
+    Vec3 d = cb.sampleRejection(rng, opt_.maxRejection, &accepted);
+    if (accepted) {
+      double t;
+      RGB L = sampleTerm(x, n, l.source, d, t);
+      if (!(t > 0)) return RGB(0.0);
+      ++rays[1];
+      if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
+      return L * cb.polygonProjectedSolidAngle();
+    }
+    // No acceptance within maxRejection tries: an independent method-B estimate of the same
+    // term keeps the estimator unbiased.
+  }
+  SolidAngleSampler sa(x, j.poly);
+  if (!sa.valid()) return RGB(0.0);
+  Vec3 d = sa.sample(rng.uniform(), rng.uniform());
+  double c = glm::dot(d, n);
+  if (c <= 0) return RGB(0.0);
+  double t;
+  RGB L = sampleTerm(x, n, l.source, d, t);
+  if (!(t > 0)) return RGB(0.0);
+  ++rays[1];
+  if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
+  return L * (sa.solidAngle() * c);
+}
+
+RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
+                               const double u[2], uint64_t rays[3]) const {
+  const auto& el = s_.elements();
+  const Element& p = el[leaf];
+  const Vec3& n = p.normal;
+  const RayScene& rs = s_.rayScene();
+  auto hemisphere = [&](bool minusEmission) {
+    Vec3 t, b;
+    makeFrame(n, t, b);
+    Vec3 l = sampleCosineHemisphere(u[0], u[1]);
+    Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * n);
+    ++rays[2];
+    auto h = rs.intersect(rs.spawn(x, n, d), d);
+    if (h.prim < 0) return RGB(0.0);
+    const Element& hp = el[h.prim];
+    if (glm::dot(d, hp.normal) >= 0) return RGB(0.0);  // back side: one-sided surfaces
+    const Element& q = el[locateLeaf(h.prim, h.p)];
+    RGB L = minusEmission ? q.L - q.Le : q.L;
+    return L * M_PI;  // pdf cos/pi: the estimate of integral L cos dw is pi L
+  };
+  switch (opt_.estimator) {
+    case Estimator::Hemisphere: return hemisphere(false);
+    case Estimator::NextEvent: {
+      // Direct light from L~e: one solid-angle sample per emitter patch (or, with many
+      // emitters, of one emitter chosen by power), visibility by a shadow ray.
+      auto light = [&](int e) {
+        SolidAngleSampler sa(x, el[e].poly);
+        if (!sa.valid()) return RGB(0.0);
+        Vec3 d = sa.sample(rng.uniform(), rng.uniform());
+        double c = glm::dot(d, n);
+        if (c <= 0) return RGB(0.0);
+        double t = planeDistance(x, d, el[e].poly, el[e].normal);
+        if (!(t > 0)) return RGB(0.0);
+        ++rays[1];
+        if (!rs.visible(x, n, x + t * d, el[e].normal)) return RGB(0.0);
+        return el[e].Le * (sa.solidAngle() * c);
+      };
+      RGB direct(0.0);
+      if (emitterTable_) {
+        double p = 0;
+        int k = emitterTable_->sample(rng.uniform(), &p);
+        if (k >= 0 && p > 0) direct = light(emitters_[k]) * (1.0 / p);
+      } else {
+        for (int e : emitters_) direct += light(e);
+      }
+      return direct + hemisphere(true);
+    }
+    case Estimator::FormFactors: {
+      const Table& tb = table(leaf);
+      RGB sum(0.0);
+      for (int li : tb.links) {
+        const Link& l = s_.links()[li];
+        if (el[l.source].L.isBlack()) continue;
+        sum += estimateLink(x, n, l, Method::D, rng, rays);  // D: analytic if fully visible, else B
+      }
+      return sum;
+    }
+    case Estimator::LinkImportance: {
+      const Table& tb = table(leaf);
+      if (tb.sum.empty()) return RGB(0.0);
+      int j = -1;
+      double pj = 0;
+      const double uc = strata > 1 ? (stratum + rng.uniform()) / strata : rng.uniform();
+      if (opt_.colour == ColourMode::Sum) {
+        j = tb.sum.sample(uc, &pj);
+      } else {
+        // Balance heuristic (Veach & Guibas 1995) over the three channel pdfs, with the
+        // pixel's samples allotted to the channels in proportion to P^c (stratified over the
+        // pixel): weight 1 / sum_c (n_c/N) P^c_j.
+        const double tot = tb.P.sum();
+        double acc = 0;
+        int ch = 2;
+        for (int c = 0; c < 3; ++c) {
+          acc += tb.P[c] / tot;
+          if (uc < acc) { ch = c; break; }
+        }
+        while (tb.channel[ch].empty()) ch = (ch + 1) % 3;
+        j = tb.channel[ch].sample(rng.uniform());
+        for (int c = 0; c < 3; ++c) pj += (tb.P[c] / tot) * tb.channel[c].pmf(j);
+      }
+      if (j < 0 || !(pj > 0)) return RGB(0.0);
+      const Link& l = s_.links()[tb.links[j]];
+      return estimateLink(x, n, l, opt_.method, rng, rays) * (1.0 / pj);
+    }
+    default: return RGB(0.0);
+  }
+}
+
+RGB Gatherer::sampleRadiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
+                             const double u[2], uint64_t rays[3]) const {
+  const Element& p = s_.elements()[leaf];
+  if (opt_.estimator == Estimator::RadiosityFlat) return p.L;
+  if (opt_.estimator == Estimator::RadiosityGouraud) return gouraud(x, leaf);
+  RGB I = sampleIrradiance(x, leaf, rng, stratum, strata, u, rays);
+  return p.Le + p.rho * I * (1.0 / M_PI);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gouraud display: radiance averaged (area-weighted) at the vertices shared by the leaves of
+// one input face, interpolated inside each leaf.
+// ---------------------------------------------------------------------------------------------
+void Gatherer::buildGouraud() {
+  const auto& el = s_.elements();
+  const double q = 1e-9 * std::max(s_.rayScene().bounds().diagonal(), 1e-300);
+  struct Key {
+    int64_t x, y, z;
+    int face;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z && face == o.face; }
+  };
+  struct Hash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = hashCombine(uint64_t(k.x), uint64_t(k.y));
+      return size_t(hashCombine(hashCombine(h, uint64_t(k.z)), uint64_t(k.face)));
+    }
+  };
+  auto key = [&](const Vec3& v, int face) {
+    return Key{int64_t(std::llround(v.x / q)), int64_t(std::llround(v.y / q)), int64_t(std::llround(v.z / q)), face};
+  };
+  std::unordered_map<Key, std::pair<RGB, double>, Hash> acc;
+  // Patches of one input face share vertices; the mesh tells which face a patch came from.
+  std::vector<int> srcFace(el.size());
+  for (size_t i = 0; i < el.size(); ++i) srcFace[i] = s_.patchSourceFace(el[i].patch);
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf()) continue;
+    for (int k = 0; k < el[i].poly.n; ++k) {
+      auto& a = acc[key(el[i].poly.v[k], srcFace[i])];
+      a.first += el[i].L * el[i].area;
+      a.second += el[i].area;
+    }
+  }
+  cornerL_.assign(el.size(), {});
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf()) continue;
+    for (int k = 0; k < el[i].poly.n; ++k) {
+      const auto& a = acc[key(el[i].poly.v[k], srcFace[i])];
+      cornerL_[i][k] = a.second > 0 ? a.first / a.second : el[i].L;
+    }
+  }
+}
+
+RGB Gatherer::gouraud(const Vec3& x, int leaf) const {
+  const Element& e = s_.elements()[leaf];
+  const Polygon& p = e.poly;
+  const auto& c = cornerL_[leaf];
+  if (p.n == 3) {
+    double a = p.area();
+    if (!(a > 0)) return e.L;
+    double w0 = glm::dot(glm::cross(p.v[1] - x, p.v[2] - x), e.normal) * 0.5 / a;
+    double w1 = glm::dot(glm::cross(p.v[2] - x, p.v[0] - x), e.normal) * 0.5 / a;
+    double w2 = 1 - w0 - w1;
+    return c[0] * w0 + c[1] * w1 + c[2] * w2;
+  }
+  // Inverse bilinear map by Newton's method in the element's plane.
+  Vec3 t, b;
+  makeFrame(e.normal, t, b);
+  auto P2 = [&](const Vec3& v) { return glm::dvec2(glm::dot(v - p.v[0], t), glm::dot(v - p.v[0], b)); };
+  glm::dvec2 q0 = P2(p.v[0]), q1 = P2(p.v[1]), q2 = P2(p.v[2]), q3 = P2(p.v[3]), X = P2(x);
+  double u = 0.5, v = 0.5;
+  for (int it = 0; it < 20; ++it) {
+    glm::dvec2 f = (1 - u) * (1 - v) * q0 + u * (1 - v) * q1 + u * v * q2 + (1 - u) * v * q3 - X;
+    glm::dvec2 fu = (1 - v) * (q1 - q0) + v * (q2 - q3);
+    glm::dvec2 fv = (1 - u) * (q3 - q0) + u * (q2 - q1);
+    double det = fu.x * fv.y - fu.y * fv.x;
+    if (!(std::abs(det) > 0)) break;
+    double du = (f.x * fv.y - f.y * fv.x) / det, dv = (fu.x * f.y - fu.y * f.x) / det;
+    u -= du;
+    v -= dv;
+    if (std::abs(du) + std::abs(dv) < 1e-12) break;
+  }
+  u = std::clamp(u, 0.0, 1.0);
+  v = std::clamp(v, 0.0, 1.0);
+  return c[0] * ((1 - u) * (1 - v)) + c[1] * (u * (1 - v)) + c[2] * (u * v) + c[3] * ((1 - u) * v);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rendering
+// ---------------------------------------------------------------------------------------------
+namespace {
+// n stratified 2D points in [0,1)^2: a jittered k x k grid when n = k^2, else Latin hypercube.
+void stratified2D(int n, Rng& rng, std::vector<double>& out) {
+  out.resize(2 * size_t(n));
+  int k = static_cast<int>(std::lround(std::sqrt(double(n))));
+  if (k * k == n) {
+    for (int i = 0; i < n; ++i) {
+      out[2 * i] = (i % k + rng.uniform()) / k;
+      out[2 * i + 1] = (i / k + rng.uniform()) / k;
+    }
+    return;
+  }
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % uint32_t(i + 1)]);
+  for (int i = 0; i < n; ++i) {
+    out[2 * i] = (i + rng.uniform()) / n;
+    out[2 * i + 1] = (perm[i] + rng.uniform()) / n;
+  }
+}
+void shuffle(std::vector<int>& v, Rng& rng) {
+  for (int i = static_cast<int>(v.size()) - 1; i > 0; --i) std::swap(v[i], v[rng.next() % uint32_t(i + 1)]);
+}
+} // namespace
+
+Image Gatherer::render() {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  PinholeCamera cam(opt_.camera, opt_.width, opt_.height);
+  Image img(opt_.width, opt_.height);
+  const int W = opt_.width, H = opt_.height, T = opt_.tile, N = opt_.spp;
+  const int tilesX = (W + T - 1) / T, tilesY = (H + T - 1) / T;
+  std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0};
+  const RayScene& rs = s_.rayScene();
+  const auto& el = s_.elements();
+
+  auto renderTile = [&](int tile) {
+    const int tx = tile % tilesX, ty = tile / tilesX;
+    uint64_t rays[3] = {0, 0, 0};
+    std::vector<double> pix, dirs;
+    std::vector<int> order(N);
+    for (int py = ty * T; py < std::min(H, (ty + 1) * T); ++py)
+      for (int px = tx * T; px < std::min(W, (tx + 1) * T); ++px) {
+        const uint64_t pixel = uint64_t(py) * uint64_t(W) + uint64_t(px);
+        Rng rng(hashCombine(opt_.seed, pixel), 0x5bd1e995u);
+        stratified2D(N, rng, pix);
+        stratified2D(N, rng, dirs);
+        std::iota(order.begin(), order.end(), 0);
+        shuffle(order, rng);  // decorrelate the pixel strata from the direction strata
+        RGB mean(0.0), m2(0.0);
+        for (int i = 0; i < N; ++i) {
+          Vec3 d = cam.direction(px + pix[2 * i], py + pix[2 * i + 1]);
+          ++rays[0];
+          auto h = rs.intersect(cam.eye, d);
+          RGB v(0.0);
+          if (h.prim >= 0 && glm::dot(d, el[h.prim].normal) < 0) {
+            const Element& pe = el[h.prim];
+            Vec3 x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;  // onto the plane
+            int leaf = locateLeaf(h.prim, x);
+            const int s = order[i];
+            const double u[2] = {dirs[2 * s], dirs[2 * s + 1]};
+            v = sampleRadiance(x, leaf, rng, s, N, u, rays);
+          }
+          // Welford's running mean and variance, per channel.
+          RGB delta = v - mean;
+          mean += delta * (1.0 / (i + 1));
+          m2 += delta * (v - mean);
+        }
+        const size_t o = size_t(pixel);
+        for (int c = 0; c < 3; ++c) {
+          img.rgb[3 * o + c] = static_cast<float>(mean[c]);
+          img.stdErr[3 * o + c] = N > 1 ? static_cast<float>(std::sqrt(std::max(0.0, m2[c]) / (N - 1) / N)) : 0.f;
+        }
+        img.samples[o] = static_cast<float>(N);
+      }
+    nCam += rays[0];
+    nShadow += rays[1];
+    nHemi += rays[2];
+  };
+
+  tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
+  const int total = tilesX * tilesY;
+  // Rows of tiles in parallel; progress is reported between rows from the calling thread.
+  for (int row = 0; row < tilesY; ++row) {
+    arena.execute([&] {
+      tbb::parallel_for(row * tilesX, (row + 1) * tilesX, [&](int t) { renderTile(t); });
+    });
+    if (opt_.progress && !opt_.progress(double((row + 1) * tilesX) / total)) throw Error("gather: aborted");
+  }
+
+  stats_.timeRender = std::chrono::duration<double>(Clock::now() - t0).count();
+  stats_.cameraRays = nCam;
+  stats_.shadowRays = nShadow;
+  stats_.hemisphereRays = nHemi;
+  stats_.samples = uint64_t(W) * uint64_t(H) * uint64_t(N);
+  stats_.tablesBuilt = tablesBuilt_;
+  stats_.tableBytes = double(tableBytes_);
+  const double allRays = double(stats_.cameraRays + stats_.shadowRays + stats_.hemisphereRays);
+  stats_.mraysPerSec = stats_.timeRender > 0 ? allRays / stats_.timeRender * 1e-6 : 0;
+  RGB m(0.0);
+  double se = 0;
+  for (size_t i = 0; i < size_t(W) * H; ++i)
+    for (int c = 0; c < 3; ++c) {
+      m[c] += img.rgb[3 * i + c];
+      se += img.stdErr[3 * i + c];
+    }
+  stats_.mean = m * (1.0 / (double(W) * H));
+  stats_.meanStdErr = se / (3.0 * W * H);
+  return img;
+}
+
+} // namespace rg

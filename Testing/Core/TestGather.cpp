@@ -1,0 +1,225 @@
+// Tests of the final gather: every estimator is an unbiased estimator of the same integral
+// I(x) = integral L~ G dA over the radiosity solution; furnace exactness; determinism.
+#include "Error.h"
+#include "Gather.h"
+#include "Meshing.h"
+#include "Radiosity.h"
+#include "Sampling.h"
+#include "TestScenes.h"
+#include <gtest/gtest.h>
+#include <cmath>
+
+using namespace rg;
+using namespace rgtest;
+
+namespace {
+struct Estimate { RGB mean, se; };
+
+// M independent samples of I(x) with the gatherer's estimator; mean and standard error.
+Estimate sampleMany(const Gatherer& g, const Vec3& x, int leaf, int M, uint64_t seed) {
+  Rng rng(seed, 17);
+  RGB sum(0.0), sum2(0.0);
+  uint64_t rays[3] = {0, 0, 0};
+  for (int i = 0; i < M; ++i) {
+    const double u[2] = {rng.uniform(), rng.uniform()};
+    RGB v = g.sampleIrradiance(x, leaf, rng, 0, 1, u, rays);
+    sum += v;
+    sum2 += v * v;
+  }
+  Estimate e;
+  e.mean = sum * (1.0 / M);
+  for (int c = 0; c < 3; ++c) e.se[c] = std::sqrt(std::max(0.0, sum2[c] / M - e.mean[c] * e.mean[c]) / M);
+  return e;
+}
+
+// A closed box (unit cube) with a coloured light in the ceiling and a floating blocker, so that
+// the floor has shadows and partly visible links.
+Scene occludedScene() {
+  Scene sc;
+  int white = addMaterial(sc, RGB(0.7), RGB(0.0), "white");
+  int red = addMaterial(sc, RGB(0.7, 0.2, 0.1), RGB(0.0), "red");
+  int light = addMaterial(sc, RGB(0.5), RGB(20.0, 12.0, 5.0), "light");
+  const int mats[6] = {red, white, white, white, white, white};
+  sc = closedBox(1.0, Vec3(0.0), mats, sc);
+  const Vec3 below(0.5, 0.0, 0.5), above(0.5, 1.0, 0.5);
+  addQuad(sc, Vec3(0.4, 0.999, 0.4), Vec3(0.6, 0.999, 0.4), Vec3(0.6, 0.999, 0.6), Vec3(0.4, 0.999, 0.6), light, &below);
+  // Blocker: a horizontal square facing down and one facing up, 1e-3 apart (coincident
+  // back-to-back faces would make the closest hit ambiguous).
+  addQuad(sc, Vec3(0.3, 0.5, 0.3), Vec3(0.7, 0.5, 0.3), Vec3(0.7, 0.5, 0.7), Vec3(0.3, 0.5, 0.7), white, &below);
+  addQuad(sc, Vec3(0.3, 0.501, 0.3), Vec3(0.7, 0.501, 0.3), Vec3(0.7, 0.501, 0.7), Vec3(0.3, 0.501, 0.7), white, &above);
+  return sc;
+}
+
+GatherOptions opts(Estimator e, Method m = Method::B, ColourMode c = ColourMode::Balance) {
+  GatherOptions o;
+  o.estimator = e;
+  o.method = m;
+  o.colour = c;
+  o.camera.eye = Vec3(0.5, 0.5, 0.05);
+  o.camera.target = Vec3(0.5, 0.5, 1.0);
+  o.camera.up = Vec3(0, 1, 0);
+  o.camera.fovyDeg = 60;
+  return o;
+}
+} // namespace
+
+// All estimators 2.1-2.4 (2.4 with each of A-D, both colour modes) agree in expectation at
+// points on the floor in and out of the blocker's shadow. Reference: the per-pixel form factor
+// estimator 2.3 with many samples. Each comparison allows 5 combined standard errors
+// (false-failure probability ~6e-7 each, so ~2e-5 over the ~30 comparisons).
+TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
+  PatchMesh mesh = meshScene(occludedScene());
+  RadiosityOptions ro;
+  ro.eps = 1e-3;
+  RadiositySolver s(mesh, ro);
+  s.solve();
+  ASSERT_GT(s.stats().linksPartial, 0);
+  const int floor = 2;  // y = 0 face
+  const Vec3 points[3] = {Vec3(0.5, 0.0, 0.5), Vec3(0.25, 0.0, 0.6), Vec3(0.1, 0.0, 0.1)};
+  struct Cfg { Estimator e; Method m; ColourMode c; int M; };
+  const Cfg cfgs[] = {
+      {Estimator::Hemisphere, Method::B, ColourMode::Sum, 400000},
+      {Estimator::NextEvent, Method::B, ColourMode::Sum, 100000},
+      {Estimator::LinkImportance, Method::A, ColourMode::Balance, 100000},
+      {Estimator::LinkImportance, Method::B, ColourMode::Balance, 100000},
+      {Estimator::LinkImportance, Method::B, ColourMode::Sum, 100000},
+      {Estimator::LinkImportance, Method::C, ColourMode::Balance, 100000},
+      {Estimator::LinkImportance, Method::D, ColourMode::Balance, 100000},
+  };
+  Gatherer ref(s, opts(Estimator::FormFactors));
+  for (const Vec3& x : points) {
+    const int leaf = ref.locateLeaf(floor, x);
+    Estimate r = sampleMany(ref, x, leaf, 20000, 1);
+    ASSERT_GT(r.mean.r, 0);
+    for (const Cfg& c : cfgs) {
+      Gatherer g(s, opts(c.e, c.m, c.c));
+      Estimate e = sampleMany(g, x, leaf, c.M, 2);
+      if (getenv("RG_VERBOSE"))
+        printf("%-12s %s %-8s at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", estimatorName(c.e),
+               methodName(c.m), colourName(c.c), x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
+      for (int ch = 0; ch < 3; ++ch)
+        EXPECT_NEAR(e.mean[ch], r.mean[ch], 5 * std::hypot(e.se[ch], r.se[ch]))
+            << estimatorName(c.e) << " " << methodName(c.m) << " " << colourName(c.c) << " at ("
+            << x.x << "," << x.z << ") channel " << ch;
+    }
+  }
+}
+
+// Furnace: a closed convex box with uniform emission Le and reflectance rho images to
+// Le/(1-rho) everywhere. The box is meshed into 8x8 patches per face and linked at patch level,
+// where the radiosity solution is exact (every link of a receiver uses the same quadrature
+// points, at which the point form factors sum to 1). Then:
+//  - 2.3 is exact: the point form factors sum to 1 (float storage: 1e-6 relative);
+//  - 2.1 is exact too: L~ is the same constant wherever a hemisphere ray lands;
+//  - 2.4 with D agrees per pixel within 5 standard errors;
+//  - 2.2 (one of the 384 emitters per sample, by power: heavy-tailed near corners) agrees on
+//    the image mean within 5 standard errors of that mean;
+//  - 2.4 with D, casting no ray, has a far smaller variance than 2.2.
+TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
+  const double rho = 0.5, Le = 1.5, expect = Le / (1 - rho);
+  MeshOptions mo;
+  mo.maxEdge = 0.125;
+  PatchMesh mesh = meshScene(uniformBox(rho, Le), mo);
+  ASSERT_EQ(mesh.patches.size(), 384u);
+  RadiosityOptions ro;
+  ro.eps = 1e30;
+  ro.tolerance = 1e-14;
+  ro.maxIterations = 1000;
+  RadiositySolver s(mesh, ro);
+  s.solve();
+  for (const auto& el : s.elements()) ASSERT_NEAR(el.L.r, expect, 1e-10 * expect);
+  auto render = [&](Estimator e, Method m, int spp) {
+    GatherOptions o = opts(e, m);
+    o.width = 24;
+    o.height = 16;
+    o.spp = spp;
+    Gatherer g(s, o);
+    return g.render();
+  };
+  for (Estimator e : {Estimator::FormFactors, Estimator::Hemisphere}) {
+    Image img = render(e, Method::D, 4);
+    for (size_t i = 0; i < img.rgb.size(); ++i) ASSERT_NEAR(img.rgb[i], expect, 1e-6 * expect) << estimatorName(e);
+  }
+  auto meanVar = [](const Image& img, double& mean, double& seMean) {
+    double m = 0, v = 0;
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+      m += img.rgb[i];
+      v += double(img.stdErr[i]) * img.stdErr[i];
+    }
+    const double n = double(img.rgb.size());
+    mean = m / n;
+    seMean = std::sqrt(v) / n;  // pixels are independent
+    return v / n;               // mean per-pixel variance of the pixel estimate
+  };
+  Image d = render(Estimator::LinkImportance, Method::D, 64);
+  for (size_t i = 0; i < d.rgb.size(); ++i) EXPECT_NEAR(d.rgb[i], expect, 5 * d.stdErr[i] + 1e-6) << i;
+  Image nee = render(Estimator::NextEvent, Method::B, 64);
+  double mD, seD, mN, seN;
+  const double varD = meanVar(d, mD, seD), varN = meanVar(nee, mN, seN);
+  EXPECT_NEAR(mN, expect, 5 * seN);
+  EXPECT_NEAR(mD, expect, 5 * seD);
+  EXPECT_LT(varD, 0.1 * varN) << "variance 2.4 D " << varD << " vs 2.2 " << varN;
+}
+
+// Same seed, same image, whatever the thread count; another seed changes it.
+TEST(Gather, DeterministicAcrossThreadCounts) {
+  PatchMesh mesh = meshScene(occludedScene());
+  RadiositySolver s(mesh, RadiosityOptions());
+  s.solve();
+  Image img[3];
+  for (int k = 0; k < 3; ++k) {
+    GatherOptions o = opts(Estimator::LinkImportance, Method::C);
+    o.width = 40;
+    o.height = 30;
+    o.spp = 4;
+    o.tile = 8;
+    o.threads = k == 0 ? 1 : 2;
+    o.seed = k == 2 ? 7 : 1;
+    Gatherer g(s, o);
+    img[k] = g.render();
+  }
+  EXPECT_EQ(img[0].rgb, img[1].rgb);
+  EXPECT_EQ(img[0].stdErr, img[1].stdErr);
+  EXPECT_NE(img[0].rgb, img[2].rgb);
+}
+
+// The cost of choosing j does not grow with spp: one table per receiving leaf that is hit,
+// built once and shared by every sample, pixel and thread; a second render reuses them all.
+TEST(Gather, SamplingTablesAreBuiltOncePerLeaf) {
+  PatchMesh mesh = meshScene(occludedScene());
+  RadiositySolver s(mesh, RadiosityOptions());
+  s.solve();
+  GatherOptions o = opts(Estimator::LinkImportance);
+  o.width = 16;
+  o.height = 16;
+  o.spp = 64;
+  Gatherer g(s, o);
+  g.render();
+  const uint64_t built = g.stats().tablesBuilt;
+  EXPECT_GT(built, 0u);
+  EXPECT_LE(built, uint64_t(s.stats().leaves));
+  EXPECT_LT(built, g.stats().samples / 10);
+  g.render();
+  EXPECT_EQ(g.stats().tablesBuilt, built);
+}
+
+TEST(Gather, BadOptionsAreErrors) {
+  PatchMesh mesh = meshScene(uniformBox(0.5, 1.0));
+  RadiositySolver s(mesh, RadiosityOptions());
+  s.solve();
+  GatherOptions o = opts(Estimator::LinkImportance);
+  o.spp = 0;
+  EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts(Estimator::LinkImportance);
+  o.camera.target = o.camera.eye;
+  EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts(Estimator::LinkImportance);
+  o.camera.fovyDeg = 180;
+  EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts(Estimator::LinkImportance);
+  o.width = 0;
+  EXPECT_THROW(Gatherer(s, o), Error);
+  EXPECT_THROW(parseEstimator("nope"), Error);
+  EXPECT_THROW(parseMethod("E"), Error);
+  EXPECT_EQ(parseMethod("c"), Method::C);
+}
