@@ -107,6 +107,7 @@ Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(st
       power.push_back(el[p].Le.sum() * el[p].area);
     }
   if (int(emitters_.size()) > opt_.neeSumLimit) emitterTable_ = std::make_unique<AliasTable>(power);
+  buildPatchFrames();
   tables_.resize(el.size());
   tableOnce_.reset(new std::once_flag[el.size()]);
   if (opt_.estimator == Estimator::RadiosityGouraud) buildGouraud();
@@ -154,19 +155,6 @@ const Gatherer::Table& Gatherer::table(int leaf) const {
 // Geometry helpers
 // ---------------------------------------------------------------------------------------------
 namespace {
-// How far inside the convex polygon y is (the smallest signed distance to an edge line, in
-// the plane with normal n): positive inside.
-double insideness(const Polygon& p, const Vec3& n, const Vec3& y) {
-  double m = HUGE_VAL;
-  for (int k = 0; k < p.n; ++k) {
-    Vec3 e = p.v[(k + 1) % p.n] - p.v[k];
-    double len = glm::length(e);
-    if (!(len > 0)) continue;
-    m = std::min(m, glm::dot(glm::cross(e, y - p.v[k]), n) / len);
-  }
-  return m;
-}
-
 // Distance along the unit direction d from x to the plane of polygon p (normal np); <= 0 if
 // the plane is not ahead.
 double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3& np) {
@@ -176,17 +164,98 @@ double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3&
 }
 } // namespace
 
+// Parameters of y in patch p: barycentric (b1, b2) for a triangle, bilinear (u, v) for a
+// quad (Newton's method in the patch's plane from its precomputed 2D corners; one step for a
+// parallelogram).
+struct Gatherer::PatchFrame {
+  Vec3 o, t, b;
+  glm::dvec2 q1, q2, q3;
+  double det = 0;  // triangles and parallelograms: the 2x2 determinant of (q1, q3 or q2)
+  bool tri = false, parallelogram = false;
+};
+
+void Gatherer::buildPatchFrames() {
+  const auto& el = s_.elements();
+  frames_.resize(s_.stats().patches);
+  for (int p = 0; p < s_.stats().patches; ++p) {
+    PatchFrame& f = frames_[p];
+    const Polygon& poly = el[p].poly;
+    f.o = poly.v[0];
+    makeFrame(el[p].normal, f.t, f.b);
+    auto P2 = [&](const Vec3& v) { return glm::dvec2(glm::dot(v - f.o, f.t), glm::dot(v - f.o, f.b)); };
+    f.q1 = P2(poly.v[1]);
+    f.q2 = P2(poly.v[2]);
+    f.tri = poly.n == 3;
+    if (f.tri) {
+      f.det = f.q1.x * f.q2.y - f.q1.y * f.q2.x;
+    } else {
+      f.q3 = P2(poly.v[3]);
+      glm::dvec2 dd = f.q2 - f.q1 - f.q3;
+      f.parallelogram = std::abs(dd.x) + std::abs(dd.y) <= 1e-12 * (std::abs(f.q2.x) + std::abs(f.q2.y));
+      f.det = f.q1.x * f.q3.y - f.q1.y * f.q3.x;
+    }
+  }
+}
+
+void Gatherer::patchParams(int p, const Vec3& y, double& a, double& b) const {
+  const PatchFrame& f = frames_[p];
+  const glm::dvec2 X(glm::dot(y - f.o, f.t), glm::dot(y - f.o, f.b));
+  if (f.tri || f.parallelogram) {
+    const glm::dvec2& e2 = f.tri ? f.q2 : f.q3;
+    a = f.det != 0 ? (X.x * e2.y - X.y * e2.x) / f.det : 0;
+    b = f.det != 0 ? (f.q1.x * X.y - f.q1.y * X.x) / f.det : 0;
+    return;
+  }
+  double u = 0.5, v = 0.5;
+  for (int it = 0; it < 20; ++it) {
+    glm::dvec2 r = u * (1 - v) * f.q1 + u * v * f.q2 + (1 - u) * v * f.q3 - X;
+    glm::dvec2 fu = (1 - v) * f.q1 + v * (f.q2 - f.q3);
+    glm::dvec2 fv = (1 - u) * f.q3 + u * (f.q2 - f.q1);
+    double det = fu.x * fv.y - fu.y * fv.x;
+    if (!(std::abs(det) > 0)) break;
+    double du = (r.x * fv.y - r.y * fv.x) / det, dv = (fu.x * r.y - fu.y * r.x) / det;
+    u -= du;
+    v -= dv;
+    if (std::abs(du) + std::abs(dv) < 1e-13) break;
+  }
+  a = u;
+  b = v;
+}
+
+// Descends the quadtree with the parameters of y: children are the bilinear quarters of a quad
+// (index 2j+i for the quarter [i/2,(i+1)/2] x [j/2,(j+1)/2]) and the midpoint triangles of a
+// triangle (corner v0, v1, v2, then the middle one), exactly as RadiositySolver::subdivide makes
+// them, so each level is O(1) with no geometry.
 int Gatherer::locateLeaf(int e, const Vec3& y) const {
   const auto& el = s_.elements();
-  while (!el[e].isLeaf()) {
-    int best = el[e].firstChild;
-    double bestIn = -HUGE_VAL;
-    for (int k = 0; k < 4; ++k) {
-      int c = el[e].firstChild + k;
-      double in = insideness(el[c].poly, el[c].normal, y);
-      if (in > bestIn) { bestIn = in; best = c; }
+  if (el[e].isLeaf()) return e;
+  // Descend from the patch (y inside e is inside its patch, and the patch's parameters of y
+  // map exactly down the tree), so only patches need a precomputed frame.
+  e = el[e].patch;
+  double a, b;
+  patchParams(e, y, a, b);
+  if (el[e].poly.n == 4) {
+    a = std::clamp(a, 0.0, 1.0);
+    b = std::clamp(b, 0.0, 1.0);
+    while (!el[e].isLeaf()) {
+      const int i = a >= 0.5, j = b >= 0.5;
+      e = el[e].firstChild + 2 * j + i;
+      a = 2 * a - i;
+      b = 2 * b - j;
     }
-    e = best;
+  } else {
+    while (!el[e].isLeaf()) {
+      const double b0 = 1 - a - b;
+      int k;
+      double na, nb;
+      if (b0 >= 0.5) { k = 0; na = 2 * a; nb = 2 * b; }
+      else if (a >= 0.5) { k = 1; na = 2 * a - 1; nb = 2 * b; }
+      else if (b >= 0.5) { k = 2; na = 2 * a; nb = 2 * b - 1; }
+      else { k = 3; na = 2 * (a + b) - 1; nb = 1 - 2 * a; }
+      e = el[e].firstChild + k;
+      a = na;
+      b = nb;
+    }
   }
   return e;
 }

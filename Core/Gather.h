@@ -112,6 +112,9 @@ public:
 
 private:
   struct Table;
+  struct PatchFrame;
+  void buildPatchFrames();
+  void patchParams(int patch, const Vec3& y, double& a, double& b) const;
   const Table& table(int leaf) const;
   RGB estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m, Rng& rng,
                    uint64_t rays[3]) const;
@@ -129,7 +132,8 @@ private:
   mutable std::unique_ptr<std::once_flag[]> tableOnce_;
   mutable std::atomic<uint64_t> tablesBuilt_{0};
   mutable std::atomic<uint64_t> tableBytes_{0};
-  std::vector<std::array<RGB, 4>> cornerL_;  ///< Gouraud: radiance at each leaf corner
+  std::vector<std::array<RGB, 4>> cornerL_;
+  std::vector<PatchFrame> frames_;  ///< Gouraud: radiance at each leaf corner
 };
 
 } // namespace rg

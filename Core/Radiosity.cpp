@@ -119,11 +119,12 @@ void RadiositySolver::evaluateLink(Link& l) const {
     wsum += w;
     if (rays_->visible(x, r.normal, y, s.normal)) { wvis += w; ++seen; }
   }
-  l.rays = static_cast<uint8_t>(n);
+  l.rays = static_cast<uint8_t>(contrib);
   if (contrib == 0) {
     // The random pairs all missed the mutually visible part: fall back to the centroids.
     Vec3 x = r.poly.centroid(), y = s.poly.centroid();
     bool v = rays_->visible(x, r.normal, y, s.normal);
+    l.rays = 1;
     // One ray says little: the pair stays 'partial' (refinable, re-tested) either way.
     l.vis = v ? 1.0f : 0.0f;
     l.cls = VisClass::Partial;
@@ -148,6 +149,7 @@ void RadiositySolver::evaluate(std::vector<Link>& links) {
     for (size_t i = b; i < e; ++i) evaluateLink(links[i]);
     done.fetch_add(e - b, std::memory_order_relaxed);
   });
+  for (const Link& l : links) stats_.shadowRays += l.rays;
 }
 
 void RadiositySolver::buildInitialLinks() {
@@ -173,7 +175,6 @@ void RadiositySolver::buildInitialLinks() {
     if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
     links_.push_back(l);
   }
-  stats_.shadowRays = rays_->counters().shadow.load();
 }
 
 void RadiositySolver::subdivide(int e) {
@@ -267,7 +268,6 @@ void RadiositySolver::refinePass(bool& changed) {
       throw Error("radiosity: aborted");
   }
   links_ = std::move(keep);
-  stats_.shadowRays = rays_->counters().shadow.load();
 }
 
 void RadiositySolver::buildCSR() {
@@ -324,6 +324,38 @@ void RadiositySolver::solveSystem() {
   stats_.converged = false;
 }
 
+void RadiositySolver::restore(std::vector<Element> el, std::vector<Link> links) {
+  const int P = stats_.patches;
+  const int n = static_cast<int>(el.size());
+  if (n < P) throw Error("restore: fewer elements than patches");
+  for (int i = 0; i < n; ++i) {
+    const Element& e = el[i];
+    if ((i < P) != (e.parent < 0)) throw Error("restore: element " + std::to_string(i) + " has a wrong parent");
+    if (e.parent >= n || (e.firstChild >= 0 && (e.firstChild + 3 >= n || e.firstChild <= i)) ||
+        e.patch < 0 || e.patch >= P)
+      throw Error("restore: element " + std::to_string(i) + " has out-of-range indices");
+    if (e.poly.n != 3 && e.poly.n != 4) throw Error("restore: element " + std::to_string(i) + " is not a triangle or quad");
+    if (e.firstChild >= 0)
+      for (int k = 0; k < 4; ++k)
+        if (el[e.firstChild + k].parent != i) throw Error("restore: children of element " + std::to_string(i) + " disagree");
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(e.L[c]) || !std::isfinite(e.Le[c]) || !std::isfinite(e.rho[c]))
+        throw Error("restore: element " + std::to_string(i) + " has non-finite values");
+  }
+  for (const Link& l : links)
+    if (l.receiver < 0 || l.receiver >= n || l.source < 0 || l.source >= n || !std::isfinite(l.F) ||
+        !(l.vis >= 0 && l.vis <= 1))
+      throw Error("restore: a link has invalid endpoints or values");
+  elements_ = std::move(el);
+  links_ = std::move(links);
+  buildCSR();
+  stats_.elements = n;
+  stats_.links = static_cast<int>(links_.size());
+  stats_.leaves = 0;
+  for (const auto& e : elements_) stats_.leaves += e.isLeaf();
+  stats_.converged = true;
+}
+
 void RadiositySolver::solve() {
   tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -364,7 +396,6 @@ void RadiositySolver::solve() {
                              : (l.cls == VisClass::Partial ? stats_.linksPartial : stats_.linksOccluded))++;
   stats_.linkStoreBytes = double(links_.capacity() * sizeof(Link) + linkOffset_.capacity() * sizeof(int));
   stats_.elementStoreBytes = double(elements_.capacity() * sizeof(Element));
-  stats_.shadowRays = rays_->counters().shadow.load();
 }
 
 } // namespace rg

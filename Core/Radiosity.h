@@ -93,6 +93,12 @@ public:
   /// Link, refine and solve to convergence. Throws rg::Error if aborted.
   void solve();
 
+  /// Restore a solution saved elsewhere (e.g. read back from VTK files) instead of solving:
+  /// the first mesh.patches.size() elements must be the patches, in order; parent/child
+  /// indices must form the quadtrees; link endpoints must be valid element indices.
+  /// Throws rg::Error on inconsistent data.
+  void restore(std::vector<Element> elements, std::vector<Link> links);
+
   const std::vector<Element>& elements() const { return elements_; }
   const std::vector<Link>& links() const { return links_; }
   /// Links whose receiver is element e (CSR, valid after solve()).

@@ -70,6 +70,8 @@ RayScene::RayScene(const std::vector<Polygon>& polys) : impl_(std::make_unique<I
   if (err != RTC_ERROR_NONE) throw Error("Embree: scene build failed (code " + std::to_string(err) + ")");
 }
 
+void* RayScene::embreeScene() const { return impl_->scene; }
+
 RayScene::~RayScene() {
   if (impl_->scene) rtcReleaseScene(impl_->scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
@@ -90,7 +92,6 @@ static void fillRay(RTCRay& r, const Vec3& o, const Vec3& d, double tmax) {
 }
 
 RayScene::Hit RayScene::intersect(const Vec3& o, const Vec3& d, double tmax) const {
-  counters_.closest.fetch_add(1, std::memory_order_relaxed);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -109,7 +110,6 @@ RayScene::Hit RayScene::intersect(const Vec3& o, const Vec3& d, double tmax) con
 }
 
 bool RayScene::occluded(const Vec3& o, const Vec3& d, double tmax) const {
-  counters_.shadow.fetch_add(1, std::memory_order_relaxed);
   if (!(tmax > 0)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

@@ -2,7 +2,8 @@
 // Embree scene over all patches, with closest-hit and occlusion queries in double at the
 // interface. The scene is translated to its bounding-box centre before it goes to Embree
 // (float), and every ray offset is proportional to the scene size, so self-intersection is
-// avoided at any scale and position.
+// avoided at any scale and position. Callers count their rays (no shared counter on the hot
+// path: an atomic increment per ray costs more than the ray on 2 threads).
 #include "Geometry.h"
 #include <atomic>
 #include <cstdint>
@@ -10,11 +11,6 @@
 #include <vector>
 
 namespace rg {
-
-struct RayCounters {
-  std::atomic<uint64_t> closest{0};
-  std::atomic<uint64_t> shadow{0};
-};
 
 class RayScene {
 public:
@@ -46,7 +42,10 @@ public:
 
   double offset() const { return offset_; }
   const Bounds& bounds() const { return bounds_; }
-  RayCounters& counters() const { return counters_; }
+  /// The underlying RTCScene (for benchmarks that call Embree directly), in centred
+  /// coordinates: subtract centre() from ray origins.
+  void* embreeScene() const;
+  const Vec3& centre() const { return centre_; }
 
 private:
   struct Impl;
@@ -54,7 +53,6 @@ private:
   Bounds bounds_;
   Vec3 centre_{0.0};
   double offset_ = 0;
-  mutable RayCounters counters_;
 };
 
 } // namespace rg

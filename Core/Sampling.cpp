@@ -64,6 +64,13 @@ int clipToUpperHalfSpace(const Vec3& x, const Vec3& t, const Vec3& b, const Vec3
   return m;
 }
 
+// Cross products of two vertex vectors P, Q of a polygon far from x (|P| ~ r, size a << r) are
+// formed as P x (Q - P): the products then have the magnitude of the result and the evaluation is
+// exact for the rounded vertices (Q - P is exact for nearby P, Q), so results keep a relative
+// error ~eps r/a. P x Q directly cancels products of size r^2 to a result of size r a, an error
+// eps r/a in each term; Lambert's terms are O(a/r) and cancel to an O((a/r)^2) sum, which turns
+// that into eps (r/a)^2 (12% for a/r = 1e-8).
+
 /// y1/sqrt(c2 + y1^2) - y0/sqrt(c2 + y0^2) for y0 < y1, dy = y1 - y0, without cancellation: for
 /// y0, y1 of the same sign the two ratios are close, and
 /// y1 R0 - y0 R1 = (y1^2 R0^2 - y0^2 R1^2) / (y1 R0 + y0 R1) = c2 dy (y0 + y1) / (y1 R0 + y0 R1).
@@ -250,9 +257,10 @@ Vec3 SphericalTriangle::sample(double u1, double u2) const {
 // with b0 = -y0/r0, b1 = y1/r1, r_i = sqrt(y_i^2 + h^2): no clamping of cu, no division by
 // sin(au). For a rectangle far along y (y0, y1 of one sign), b0 ~ -b1 ~ -+1 and N cancels; it is
 // formed as (b0 + b1) - 2 b0 sin^2(gamma/2) with b0 + b1 = y1/r1 - y0/r0 from sineDifference.
-// The same difference appears in G(x0). The second coordinate is Urena's: hv = lerp(u2, h0, h1) with h_i = y_i/sqrt(d^2+y_i^2),
-// yv = hv d / sqrt(1 - hv^2), where 1 - hv and 1 + hv are interpolated from complements
-// computed without cancellation (needed when the rectangle is far along y).
+// The same difference appears in G(x0).
+// The second coordinate is Urena's: hv = lerp(u2, h0, h1) with h_i = y_i/sqrt(d^2 + y_i^2),
+// yv = hv d / sqrt(1 - hv^2), where 1 - hv and 1 + hv are interpolated from complements computed
+// without cancellation (needed, again, when the rectangle is far along y).
 
 SphericalRectangle::SphericalRectangle(const Vec3& x, const Vec3& corner, const Vec3& edge0,
                                        const Vec3& edge1) {
@@ -507,14 +515,14 @@ double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p) {
   Vec3 L[8];
   int m = clipToUpperHalfSpace(x, t, b, nz, p, L);
   if (m < 3) return 0.0;
-  // Lambert: (1/2) sum_k gamma_k (n . c_k), gamma_k = angle(P,Q), c_k = (P x Q)/|P x Q|. In the
+  // Lambert: (1/2) sum_k gamma_k (n . c_k), gamma_k = angle(P,Q), c_k = (P x Q)/|P x Q|; in the
   // local frame n . c_k is c_k.z. For a tiny edge gamma_k ~ |P x Q| / (P.Q) and the term stays
   // well defined; an edge of zero length contributes nothing.
   double sum = 0.0;
   for (int k = 0; k < m; ++k) {
     const Vec3& P = L[k];
     const Vec3& Q = L[(k + 1) % m];
-    Vec3 c = glm::cross(P, Q);
+    Vec3 c = glm::cross(P, Q - P);  // = P x Q, see above
     double s = glm::length(c);
     if (!(s > 0.0)) continue;
     sum += std::atan2(s, glm::dot(P, Q)) * (c.z / s);
@@ -554,7 +562,7 @@ CosineBoxSampler::CosineBoxSampler(const Vec3& x, const Vec3& n, const Polygon& 
     for (int i = 0; i < j.n; ++i) edgeN_[i] = -edgeN_[i];
 
   Vec3 L[8];
-  int m = clipToUpperHalfSpace(x, t_, b_, n_, j, L);
+  const int m = clipToUpperHalfSpace(x, t_, b_, n_, j, L);
   if (m < 3) return;
 
   // theta range, in sin^2(theta).
@@ -569,12 +577,14 @@ CosineBoxSampler::CosineBoxSampler(const Vec3& x, const Vec3& n, const Polygon& 
     smax = std::max(smax, s);
     if (rxy2 == 0.0) pole = true;  // a vertex on the pole
   }
-  // phi: signed azimuth steps along the contour; interior closest approach of each arc.
+  // phi: signed azimuth steps along the contour; interior closest approach of each arc. Cross
+  // products as P x (Q - P), see above.
   double psi = 0.0, psiMin = 0.0, psiMax = 0.0;
   for (int k = 0; k < m; ++k) {
     const Vec3& P = L[k];
     const Vec3& Q = L[(k + 1) % m];
-    double cr = P.x * Q.y - P.y * Q.x, dt = P.x * Q.x + P.y * Q.y;
+    const Vec3 E = Q - P;
+    double cr = P.x * E.y - P.y * E.x, dt = P.x * Q.x + P.y * Q.y;
     if (cr == 0.0 && dt < 0.0) pole = true;  // the arc runs through the pole
     psi += std::atan2(cr, dt);
     psiMin = std::min(psiMin, psi);
@@ -583,7 +593,7 @@ CosineBoxSampler::CosineBoxSampler(const Vec3& x, const Vec3& n, const Polygon& 
     // it lies inside the arc iff z increases leaving P towards Q ((mm x P).z > 0) and decreases
     // arriving at Q ((mm x Q).z < 0). A minimum of z cannot lie inside an arc of the upper
     // hemisphere, so the largest theta is at a vertex.
-    Vec3 mm = glm::cross(P, Q);
+    Vec3 mm = glm::cross(P, E);
     double ml2 = glm::dot(mm, mm);
     if (ml2 > 0.0) {
       double dzP = mm.x * P.y - mm.y * P.x;

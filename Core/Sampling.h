@@ -191,6 +191,9 @@ private:
 /// are sampled as two triangles too. The full solid angle is sampled:
 /// if the polygon is partly below x's tangent plane, those directions get cos(theta_x) < 0 and
 /// the caller weights them by 0. x must be on the polygon's front (normal) side, else invalid.
+/// Invalid also for a degenerate polygon or one whose solid angle is below
+/// SphericalTriangle::kMinSolidAngle; then sample() returns the direction to the centroid,
+/// pdf() is 0, and solidAngle() reports the (tiny or 0) solid angle.
 class SolidAngleSampler {
 public:
   SolidAngleSampler() = default;

@@ -102,3 +102,60 @@ TEST(Cli, BadInputsFailCleanly) {
   EXPECT_NE(r.code, 0);
   EXPECT_LT(r.code, 128);
 }
+
+TEST(Cli, RendersTheCornellBox) {
+  std::string exr = rgtest::tempPath("cornell_render.exr");
+  std::string png = rgtest::tempPath("cornell_render.png");
+  std::string stats = rgtest::tempPath("cornell_render.json");
+  std::remove(exr.c_str());
+  std::remove(png.c_str());
+  CliRun r = run("render " RG_DATA_DIR "/cornell_box.obj --quiet --size 32 24 --spp 4 --out " + exr +
+                 " --stats " + stats);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Mrays/s"), std::string::npos) << r.out;
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["gather"]["width"].get<int>(), 32);
+  EXPECT_EQ(j["gather"]["height"].get<int>(), 24);
+  EXPECT_EQ(j["gather"]["rays"]["camera"].get<uint64_t>(), 32u * 24u * 4u);
+  EXPECT_GT(j["gather"]["rays"]["shadow"].get<uint64_t>(), 0u);
+  EXPECT_GT(j["gather"]["mrays_per_s"].get<double>(), 0.0);
+  EXPECT_GT(j["gather"]["mean_std_error"].get<double>(), 0.0);
+  EXPECT_GT(j["time_s"]["render"].get<double>(), 0.0);
+  auto mean = j["gather"]["mean_radiance"];
+  // The Cornell box is warm-white lit (Ke 17:12:4): red > green > blue on average.
+  EXPECT_GT(mean[0].get<double>(), mean[1].get<double>());
+  EXPECT_GT(mean[1].get<double>(), mean[2].get<double>());
+  EXPECT_TRUE(std::ifstream(exr).good());
+  EXPECT_TRUE(std::ifstream(png).good());
+}
+
+TEST(Cli, RenderBadOptionsFailCleanly) {
+  const std::string scene = RG_DATA_DIR "/cornell_box.obj";
+  const std::string out = " --quiet --size 8 8 --spp 1 --out " + rgtest::tempPath("bad.exr");
+  struct Case { std::string args, expect; };
+  std::vector<Case> cases = {
+      {"render " + scene + out + " --method E", "method"},
+      {"render " + scene + out + " --estimator magic", "estimator"},
+      {"render " + scene + out + " --colour rainbow", "colour"},
+      {"render " + scene + out + " --camera 0 0 0 0 0 0 0 1 0 40", "camera"},
+      {"render " + scene + out + " --camera 0 0 0 0 0 1 0 1 0 180", "field of view"},
+      {"render " + scene + " --quiet --size 8 8 --out /nonexistent-dir/x.exr", "x.exr"},
+  };
+  for (const auto& c : cases) {
+    CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 1) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+  }
+  // A scene without a camera needs --camera.
+  writeFile("box.mtl", "newmtl white\nKd 0.5 0.5 0.5\nKe 1 1 1\n");
+  std::string obj = writeFile("box.obj", kBoxObj);
+  CliRun r = run("render " + obj + out);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("no camera"), std::string::npos) << r.out;
+  // Parser-level errors (missing --out, bad --size) exit non-zero without a crash.
+  for (const std::string& a : {"render " + scene, "render " + scene + " --out x.exr --size 8"}) {
+    CliRun p = run(a);
+    EXPECT_NE(p.code, 0) << a;
+    EXPECT_LT(p.code, 128) << a;
+  }
+}

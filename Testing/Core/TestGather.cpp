@@ -223,3 +223,45 @@ TEST(Gather, BadOptionsAreErrors) {
   EXPECT_THROW(parseMethod("E"), Error);
   EXPECT_EQ(parseMethod("c"), Method::C);
 }
+
+// Point location in the element quadtrees (quads and triangles): for random points on every
+// patch the leaf found contains the point (to rounding: 1e-9 of the scene size).
+TEST(Gather, LocateLeafFindsTheContainingLeaf) {
+  Scene sc = occludedScene();
+  // A triangle patch too, refined: a slanted triangle in front of the back wall.
+  const Vec3 front(0.5, 0.5, 0.0);
+  int base = static_cast<int>(sc.vertices.size());
+  sc.vertices.insert(sc.vertices.end(), {Vec3(0.2, 0.1, 0.9), Vec3(0.8, 0.15, 0.95), Vec3(0.5, 0.8, 0.85)});
+  sc.faces.push_back({{base, base + 1, base + 2}, 0, 0});
+  if (glm::dot(glm::cross(sc.vertices[base + 1] - sc.vertices[base], sc.vertices[base + 2] - sc.vertices[base]),
+               front - sc.vertices[base]) < 0)
+    std::swap(sc.faces.back().vertices[1], sc.faces.back().vertices[2]);
+  PatchMesh mesh = meshScene(sc);
+  RadiosityOptions ro;
+  ro.eps = 1e-4;
+  RadiositySolver s(mesh, ro);
+  s.solve();
+  ASSERT_GE(s.stats().maxLevel, 3);
+  Gatherer g(s, opts(Estimator::LinkImportance));
+  Rng rng(9, 9);
+  int checked = 0, deep = 0;
+  for (int p = 0; p < s.stats().patches; ++p) {
+    const Element& pe = s.elements()[p];
+    for (int i = 0; i < 400; ++i) {
+      Vec3 y = pe.poly.sampleUniform(rng.uniform(), rng.uniform());
+      int leaf = g.locateLeaf(p, y);
+      const Element& le = s.elements()[leaf];
+      ASSERT_TRUE(le.isLeaf());
+      ASSERT_EQ(le.patch, p);
+      double inside = HUGE_VAL;
+      for (int k = 0; k < le.poly.n; ++k) {
+        Vec3 e = le.poly.v[(k + 1) % le.poly.n] - le.poly.v[k];
+        inside = std::min(inside, glm::dot(glm::cross(e, y - le.poly.v[k]), le.normal) / glm::length(e));
+      }
+      ASSERT_GE(inside, -1e-9) << "patch " << p << " leaf " << leaf;
+      ++checked;
+      deep += le.level >= 2;
+    }
+  }
+  EXPECT_GT(deep, checked / 10);
+}

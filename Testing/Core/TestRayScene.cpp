@@ -24,8 +24,6 @@ TEST(RayScene, ClosestHitAndOcclusion) {
   EXPECT_NEAR(m.patches[h.prim].poly.centroid().z, 1.0, 1e-12);
   EXPECT_TRUE(rs.occluded(Vec3(0.5), Vec3(1, 0, 0), 1.0));
   EXPECT_FALSE(rs.occluded(Vec3(0.5), Vec3(1, 0, 0), 0.4));
-  EXPECT_EQ(rs.counters().closest.load(), 1u);
-  EXPECT_EQ(rs.counters().shadow.load(), 2u);
 }
 
 // Self-intersection: from random points on the faces of an empty closed box, rays leaving

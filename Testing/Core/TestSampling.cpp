@@ -370,14 +370,14 @@ bool isUnitFinite(const Vec3& d) {
 // Rng
 // =============================================================================================
 
-TEST(Rng, MatchesPcg32Reference) {
+TEST(SamplingRng, MatchesPcg32Reference) {
   // pcg32_srandom_r(&rng, 42, 54) in O'Neill's reference pcg32-demo: first six outputs.
   Rng rng(42, 54);
   const uint32_t expected[] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u, 0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
   for (uint32_t e : expected) EXPECT_EQ(rng.next(), e);
 }
 
-TEST(Rng, UniformIsInUnitIntervalWithCorrectMoments) {
+TEST(SamplingRng, UniformIsInUnitIntervalWithCorrectMoments) {
   // N = 1e6 uniforms: the mean has standard error sqrt(1/12/N) = 2.9e-4 and the mean of u^2
   // (1/3) has sqrt((1/5 - 1/9)/N) = 3.0e-4; assert both within 4 standard errors.
   Rng rng(7, 3);
@@ -398,7 +398,7 @@ TEST(Rng, UniformIsInUnitIntervalWithCorrectMoments) {
   EXPECT_GT(mx, 1 - 1e-5);
 }
 
-TEST(Rng, AdvanceStreamsAndHash) {
+TEST(SamplingRng, AdvanceStreamsAndHash) {
   Rng a(123, 9), b(123, 9);
   for (int i = 0; i < 1000; ++i) a.next();
   b.advance(1000);
@@ -734,14 +734,14 @@ TEST(SphericalRectangle, Chi2SmallFarOffAxis) {
 }
 
 TEST(SphericalRectangle, Chi2EdgeOnFarAlongY) {
-  // Seen almost edge-on: 2e-7 wide, 1e-7 below x's level, extending from y = 1 to 2 (Omega =
-  // 7.5e-15). Here b0 ~ -1, b1 ~ +1 and both N = b0 cos(gamma) + b1 and G(x0) cancel to ~1e-14
-  // unless formed as in Sampling.cpp (the naive forms give chi2 ~ 480 on 35 dof), and 1 - hv^2
-  // ~ 1e-14 needs the complements. 6x6 cells, 1e5 samples.
-  Vec3 x(0.0), corner(-1e-7, 1.0, -1e-7), e0(2e-7, 0, 0), e1(0, 1, 0);
+  // Seen almost edge-on: 2e-8 wide, 1e-8 below x's level, extending from y = 1 to 2 (Omega =
+  // 7.5e-17). Here b0 ~ -1, b1 ~ +1, and N = b0 cos(gamma) + b1, the numerator of G(x0) and
+  // 1 - hv^2 all cancel to ~1e-16 unless formed as in Sampling.cpp: each naive form alone gives
+  // chi2 > 1e5 on 35 dof. 6x6 cells, 1e5 samples.
+  Vec3 x(0.0), corner(-1e-8, 1.0, -1e-8), e0(2e-8, 0, 0), e1(0, 1, 0);
   SphericalRectangle R(x, corner, e0, e1);
   ASSERT_TRUE(R.valid());
-  EXPECT_LT(R.solidAngle(), 1e-14);
+  EXPECT_LT(R.solidAngle(), 1e-16);
   rectCellChi2(R, x, corner, e0, e1, 6, 100000, 14, "edge-on spherical rectangle");
 }
 
@@ -908,7 +908,7 @@ TEST(AliasTable, EdgeCases) {
 // Projected solid angle / point-to-polygon form factor (Lambert)
 // =============================================================================================
 
-TEST(FormFactor, ParallelUnitSquareAboveCentre) {
+TEST(ProjectedSolidAngle, ParallelUnitSquareAboveCentre) {
   // Point at height 1 below the centre of a parallel unit square: four corner rectangles of
   // 0.5 x 0.5, F = 4 F_corner(0.5, 0.5) = 0.2394557... (tabulated 0.239456). Closed form to
   // rounding (1e-14); the table value to its 6 decimals.
@@ -920,7 +920,7 @@ TEST(FormFactor, ParallelUnitSquareAboveCentre) {
   EXPECT_NEAR(projectedSolidAngle(x, n, sq), kPi * 4 * ffParallelCorner(0.5, 0.5), 1e-13);
 }
 
-TEST(FormFactor, ClosedFormsAndLimits) {
+TEST(ProjectedSolidAngle, ClosedFormsAndLimits) {
   Vec3 x(0.0), n(0, 0, 1);
   // Below the corner of a 2 x 3 rectangle at height 1 (closed form, rounding tolerance).
   Polygon r = facing(quad(Vec3(0, 0, 1), Vec3(2, 0, 1), Vec3(2, 3, 1), Vec3(0, 3, 1)), x);
@@ -940,7 +940,7 @@ TEST(FormFactor, ClosedFormsAndLimits) {
   EXPECT_EQ(projectedSolidAngle(Vec3(0, 0, 2), n, r), 0.0);
 }
 
-TEST(FormFactor, MatchesQuadrature) {
+TEST(ProjectedSolidAngle, MatchesQuadrature) {
   // Against Gauss quadrature of cos cos / (pi r^2) over the part of the polygon above x's
   // horizon (64 sub-triangles x 256 points each; smooth integrand, error < 1e-12).
   Vec3 x(0.0);
@@ -1042,17 +1042,17 @@ void checkAgreement(const Vec3& x, const Vec3& n, const Polygon& p, uint64_t see
 }
 } // namespace
 
-TEST(Agreement, TriangleAboveHorizon) {
+TEST(GatherEstimators, TriangleAboveHorizon) {
   Vec3 x(0.2, -0.1, 0.0), n = glm::normalize(Vec3(0.3, -0.2, 1));
   checkAgreement(x, n, facing(tri(Vec3(-0.5, -0.4, 1.2), Vec3(0.9, -0.3, 1.0), Vec3(0.1, 0.8, 1.5)), x), 31, "above");
 }
 
-TEST(Agreement, TrianglePartlyBelowHorizon) {
+TEST(GatherEstimators, TrianglePartlyBelowHorizon) {
   Vec3 x(0.0), n = glm::normalize(Vec3(0.1, 0, 1));
   checkAgreement(x, n, facing(tri(Vec3(1.0, -0.8, -0.6), Vec3(1.3, 0.9, -0.2), Vec3(0.8, 0.1, 1.1)), x), 32, "straddling");
 }
 
-TEST(Agreement, QuadAroundThePole) {
+TEST(GatherEstimators, QuadAroundThePole) {
   // A quad containing the normal direction, with one corner below the horizon.
   Vec3 x(0.0), n = glm::normalize(Vec3(0.2, 0.1, 1));
   checkAgreement(x, n, facing(poleQuad(), x), 33, "pole");
@@ -1263,7 +1263,7 @@ TEST(CosineBox, RejectionChi2) {
 // Robustness
 // =============================================================================================
 
-TEST(Robustness, PointInPlaneOrDegenerate) {
+TEST(SamplingRobustness, PointInPlaneOrDegenerate) {
   Vec3 n(0, 0, 1);
   Polygon sq = quad(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0));  // normal +z
   // x in the polygon's plane (inside, on an edge, at a vertex, outside): all report 0 / invalid.
@@ -1299,7 +1299,7 @@ TEST(Robustness, PointInPlaneOrDegenerate) {
   EXPECT_FALSE(CosineBoxSampler(x, Vec3(0.0), tt).valid());
 }
 
-TEST(Robustness, PointExtremelyClose) {
+TEST(SamplingRobustness, PointExtremelyClose) {
   // x at h = 1e-9 in front of a unit square [0,1]^2 (normal +z), x's normal n = -z (facing it). Exact values from the
   // corner formula with X, Y ~ 1e9: F = 1 - O(h) above the centre, 1/2 above an edge midpoint,
   // 1/4 above a corner. The Lambert sum has O(1) terms: rounding tolerance 1e-12.
@@ -1363,7 +1363,7 @@ TEST(Robustness, PointExtremelyClose) {
   EXPECT_NEAR(projectedSolidAngle(f + Vec3(0, 0, h), n, g), kPi, 1e-8);  // F = 1 - O(h)
 }
 
-TEST(Robustness, LargeCoordinates) {
+TEST(SamplingRobustness, LargeCoordinates) {
   // The agreement configuration moved by ~1e6: input rounding is 1e6 * 2^-53 ~ 1e-10 on O(1)
   // geometry, so everything agrees with the untranslated values to ~1e-9 relative.
   Vec3 x(0.2, -0.1, 0.0), n = glm::normalize(Vec3(0.3, -0.2, 1)), off(1e6, -2e6, 1.5e6);
@@ -1391,12 +1391,26 @@ TEST(Robustness, LargeCoordinates) {
       ASSERT_EQ(C1.hitsPolygon(c1), rayHitsPolygon(xt, c1, pt));
     }
   }
-  // A unit square at 1e6 from x: tiny solid angle (1e-12 sr) but valid, F agrees with the
-  // far-field value cos cos A / (pi r^2) to O((size/r)^2).
-  Vec3 far(0, 0, 1e6);
-  Polygon sq = facing(quad(far + Vec3(-0.5, -0.5, 0), far + Vec3(0.5, -0.5, 0), far + Vec3(0.5, 0.5, 0), far + Vec3(-0.5, 0.5, 0)), Vec3(0.0));
-  EXPECT_NEAR(pointToPolygonFormFactor(Vec3(0.0), Vec3(0, 0, 1), sq) / (1.0 / (kPi * 1e12)), 1.0, 1e-6);
-  SolidAngleSampler Sf(Vec3(0.0), sq);
-  ASSERT_TRUE(Sf.valid());
-  EXPECT_NEAR(Sf.solidAngle() / 1e-12, 1.0, 1e-6);
+  // A unit square at distance r = 1e4, 1e6, 1e8, slightly off-axis, tilted receiver: F against
+  // the far-field value A cos(theta_x) cos(theta_y) / (pi r^2), whose own relative error is
+  // O((size/r)^2) (~1e-8 at r = 1e4). Lambert's edge terms are O(size/r) and cancel to
+  // O((size/r)^2); with cross products formed as P x (Q - P) the result keeps ~eps r/size (2e-8
+  // at 1e8), where P x Q would give eps (r/size)^2 (12% at 1e8). The solid angle (Van
+  // Oosterom-Strackee) stays at rounding level.
+  Vec3 nr = glm::normalize(Vec3(0.1, 0.2, 1));
+  for (double r : {1e4, 1e6, 1e8}) {
+    Vec3 c(0.3 * r, -0.2 * r, r);
+    Polygon sq = facing(quad(c + Vec3(-0.5, -0.5, 0), c + Vec3(0.5, -0.5, 0), c + Vec3(0.5, 0.5, 0), c + Vec3(-0.5, 0.5, 0)), Vec3(0.0));
+    double d = glm::length(c);
+    Vec3 w = c / d;
+    double farF = w.z * glm::dot(nr, w) / (kPi * d * d), tol = 10 * 2.2e-16 * d + 2 / (d * d);
+    EXPECT_NEAR(pointToPolygonFormFactor(Vec3(0.0), nr, sq) / farF, 1.0, tol) << r;
+    SolidAngleSampler Sf(Vec3(0.0), sq);
+    ASSERT_TRUE(Sf.valid()) << r;
+    EXPECT_NEAR(Sf.solidAngle() / (w.z / (d * d)), 1.0, 1e-14 + 2 / (d * d)) << r;
+    CosineBoxSampler Cf(Vec3(0.0), nr, sq);
+    ASSERT_TRUE(Cf.valid()) << r;
+    EXPECT_GT(Cf.acceptanceProbability(), 0.05) << r;  // the box stays tight around it
+    EXPECT_LE(Cf.acceptanceProbability(), 1.0) << r;
+  }
 }
