@@ -47,6 +47,7 @@ struct RenderArgs {
   std::vector<int> size{256, 256};
   std::string estimator = "links", method = "B", colour = "balance";
   int spp = 16;
+  int hitSamples = 1;
   double exposure = NAN;
 };
 
@@ -125,6 +126,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   go.method = rg::parseMethod(a.method);
   go.colour = rg::parseColour(a.colour);
   go.spp = a.spp;
+  go.hitSamples = a.hitSamples;
   go.seed = c.ro.seed;
   go.threads = c.ro.threads;
   if (a.size.size() != 2) throw rg::Error("--size takes W H");
@@ -162,7 +164,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   std::cout << rg::summaryText(s.rep);
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "  gather    %s%s%s%s, %dx%d, %d spp: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
+                "  gather    %s%s%s%s, %dx%d, %d spp x %d per hit: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
                 " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
                 "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
                 "  wrote     %s%s%s\n",
@@ -171,7 +173,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
                 go.estimator == rg::Estimator::LinkImportance ? rg::methodName(go.method) : "",
                 go.estimator == rg::Estimator::LinkImportance
                     ? (go.colour == rg::ColourMode::Sum ? " colour sum" : " colour balance") : "",
-                go.width, go.height, go.spp, gs.timeRender, gs.mraysPerSec,
+                go.width, go.height, go.spp, go.hitSamples, gs.timeRender, gs.mraysPerSec,
                 (unsigned long long)gs.cameraRays, (unsigned long long)gs.shadowRays,
                 (unsigned long long)gs.hemisphereRays, gs.raysPerSample(),
                 (unsigned long long)gs.tablesBuilt, gs.tableBytes / 1048576.0, gs.mean.r, gs.mean.g,
@@ -186,6 +188,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
                    {"width", go.width},
                    {"height", go.height},
                    {"spp", go.spp},
+                   {"hit_samples", go.hitSamples},
                    {"seed", go.seed},
                    {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
                    {"rays_per_sample", gs.raysPerSample()},
@@ -249,6 +252,8 @@ int main(int argc, char** argv) {
   render->add_option("--camera", ra.camera, "eye(3) target(3) up(3) fovy (default: the scene's)")->expected(10);
   render->add_option("--size", ra.size, "image width and height")->expected(2)->capture_default_str();
   render->add_option("--spp", ra.spp, "samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  render->add_option("--hit-samples", ra.hitSamples, "gather samples per camera sample (share its ray and look-ups)")
+      ->check(CLI::Range(1, 1 << 16))->capture_default_str();
   render->add_option("--estimator", ra.estimator, "hemisphere | nee | formfactors | links | flat | gouraud")
       ->capture_default_str();
   render->add_option("--method", ra.method, "links estimator: A area, B solid angle, C cosine box, D analytic")

@@ -95,6 +95,7 @@ struct Gatherer::Table {
 Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
   if (opt_.spp < 1 || opt_.spp > 1 << 20) throw Error("samples per pixel must be in 1..1048576");
   if (opt_.tile < 1) throw Error("tile size must be >= 1");
+  if (opt_.hitSamples < 1 || opt_.hitSamples > 1 << 16) throw Error("gather samples per hit must be in 1..65536");
   if (opt_.maxRejection < 1) throw Error("method C needs at least one try");
   if (!(opt_.occludedWeight >= 0)) throw Error("occluded weight must be >= 0");
   PinholeCamera check(opt_.camera, opt_.width, opt_.height);
@@ -544,7 +545,7 @@ Image Gatherer::render() {
   const auto t0 = Clock::now();
   PinholeCamera cam(opt_.camera, opt_.width, opt_.height);
   Image img(opt_.width, opt_.height);
-  const int W = opt_.width, H = opt_.height, T = opt_.tile, N = opt_.spp;
+  const int W = opt_.width, H = opt_.height, T = opt_.tile, N = opt_.spp, K = opt_.hitSamples;
   const int tilesX = (W + T - 1) / T, tilesY = (H + T - 1) / T;
   std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0};
   const RayScene& rs = s_.rayScene();
@@ -560,7 +561,7 @@ Image Gatherer::render() {
         const uint64_t pixel = uint64_t(py) * uint64_t(W) + uint64_t(px);
         Rng rng(hashCombine(opt_.seed, pixel), 0x5bd1e995u);
         stratified2D(N, rng, pix);
-        stratified2D(N, rng, dirs);
+        stratified2D(N * K, rng, dirs);
         std::iota(order.begin(), order.end(), 0);
         shuffle(order, rng);  // decorrelate the pixel strata from the direction strata
         RGB mean(0.0), m2(0.0);
@@ -573,9 +574,22 @@ Image Gatherer::render() {
             const Element& pe = el[h.prim];
             Vec3 x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;  // onto the plane
             int leaf = locateLeaf(h.prim, x);
-            const int s = order[i];
-            const double u[2] = {dirs[2 * s], dirs[2 * s + 1]};
-            v = sampleRadiance(x, leaf, rng, s, N, u, rays);
+            if (K == 1) {
+              const int s = order[i];
+              const double u[2] = {dirs[2 * s], dirs[2 * s + 1]};
+              v = sampleRadiance(x, leaf, rng, s, N, u, rays);
+            } else if (opt_.estimator == Estimator::RadiosityFlat || opt_.estimator == Estimator::RadiosityGouraud) {
+              v = sampleRadiance(x, leaf, rng, 0, 1, nullptr, rays);
+            } else {
+              // K gather samples at this hit, on strata order[i]*K .. order[i]*K+K-1.
+              RGB I(0.0);
+              for (int k = 0; k < K; ++k) {
+                const int s = order[i] * K + k;
+                const double u[2] = {dirs[2 * s], dirs[2 * s + 1]};
+                I += sampleIrradiance(x, leaf, rng, s, N * K, u, rays);
+              }
+              v = el[leaf].Le + el[leaf].rho * I * (1.0 / (M_PI * K));
+            }
           }
           // Welford's running mean and variance, per channel.
           RGB delta = v - mean;
@@ -587,7 +601,7 @@ Image Gatherer::render() {
           img.rgb[3 * o + c] = static_cast<float>(mean[c]);
           img.stdErr[3 * o + c] = N > 1 ? static_cast<float>(std::sqrt(std::max(0.0, m2[c]) / (N - 1) / N)) : 0.f;
         }
-        img.samples[o] = static_cast<float>(N);
+        img.samples[o] = static_cast<float>(N * K);
       }
     nCam += rays[0];
     nShadow += rays[1];
@@ -608,7 +622,7 @@ Image Gatherer::render() {
   stats_.cameraRays = nCam;
   stats_.shadowRays = nShadow;
   stats_.hemisphereRays = nHemi;
-  stats_.samples = uint64_t(W) * uint64_t(H) * uint64_t(N);
+  stats_.samples = uint64_t(W) * uint64_t(H) * uint64_t(N) * uint64_t(K);
   stats_.tablesBuilt = tablesBuilt_;
   stats_.tableBytes = double(tableBytes_);
   const double allRays = double(stats_.cameraRays + stats_.shadowRays + stats_.hemisphereRays);

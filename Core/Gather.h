@@ -45,7 +45,10 @@ struct GatherOptions {
   Method method = Method::B;
   ColourMode colour = ColourMode::Balance;
   int width = 256, height = 256;
-  int spp = 16;             ///< sub-pixel samples (stratified, jittered)
+  int spp = 16;             ///< sub-pixel samples (stratified, jittered): camera rays per pixel
+  /// Gather samples per camera sample (per hit point x): the camera ray, the point location
+  /// and the table look-up are shared by them. Samples per pixel = spp * hitSamples.
+  int hitSamples = 1;
   uint64_t seed = 1;
   int threads = 0;          ///< 0: all cores
   int tile = 16;
@@ -62,7 +65,7 @@ struct GatherOptions {
 
 struct GatherStats {
   uint64_t cameraRays = 0, shadowRays = 0, hemisphereRays = 0;
-  uint64_t samples = 0;
+  uint64_t samples = 0;        ///< gather samples: pixels * spp * hitSamples
   uint64_t tablesBuilt = 0;
   double tableBytes = 0;
   double timeRender = 0;

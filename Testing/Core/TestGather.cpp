@@ -175,6 +175,7 @@ TEST(Gather, DeterministicAcrossThreadCounts) {
     o.tile = 8;
     o.threads = k == 0 ? 1 : 2;
     o.seed = k == 2 ? 7 : 1;
+    o.hitSamples = 3;
     Gatherer g(s, o);
     img[k] = g.render();
   }
