@@ -80,8 +80,9 @@ struct Run {
 };
 
 Run render(const RadiositySolver& s, const Scene& sc, Estimator e, Method m, ColourMode c, int spp, int size,
-           int threads, uint64_t seed) {
+           int threads, uint64_t seed, int hitSamples = 1) {
   GatherOptions o;
+  o.hitSamples = hitSamples;
   o.estimator = e;
   o.method = m;
   o.colour = c;
@@ -145,18 +146,22 @@ int main(int argc, char** argv) {
 
     // 1. Ray rate.
     std::printf("\n1. Shadow-ray rate in the gather vs raw Embree rtcOccluded1 (same scene)\n");
-    std::printf("%-24s %8s %14s %14s %8s\n", "estimator", "threads", "shadow Mray/s", "raw Mray/s", "ratio");
+    std::printf("%-24s %8s %6s %14s %14s %8s\n", "estimator", "threads", "K", "shadow Mray/s", "raw Mray/s", "ratio");
     for (int th : {1, 2}) {
       double raw = rawOcclusionRate(s, th, 1 << 21) * 1e-6;
       J["raw_mrays_per_s"][std::to_string(th)] = raw;
       for (auto [e, m] : {std::pair{Estimator::LinkImportance, Method::A}, std::pair{Estimator::LinkImportance, Method::B},
                           std::pair{Estimator::LinkImportance, Method::C}, std::pair{Estimator::NextEvent, Method::B}}) {
-        Run r = render(s, sc, e, m, ColourMode::Balance, 16, 128, th, 1);
-        double rate = double(r.st.shadowRays) / r.st.timeRender * 1e-6;
-        std::string name = std::string(estimatorName(e)) + (e == Estimator::LinkImportance ? std::string(" ") + methodName(m) : "");
-        std::printf("%-24s %8d %14.2f %14.2f %7.0f%%\n", name.c_str(), th, rate, raw, 100 * rate / raw);
-        J["ray_rate"][name][std::to_string(th)] = {{"shadow_mrays_per_s", rate}, {"ratio_to_raw", rate / raw},
-                                                    {"all_mrays_per_s", r.st.mraysPerSec}};
+        // K = gather samples per camera hit (1: one camera ray per shadow ray; 16: the camera
+        // ray and look-ups are shared, as in a production final gather).
+        for (int K : {1, 16}) {
+          Run r = render(s, sc, e, m, ColourMode::Balance, 16 / (K == 1 ? 1 : 4), 128, th, 1, K);
+          double rate = double(r.st.shadowRays) / r.st.timeRender * 1e-6;
+          std::string name = std::string(estimatorName(e)) + (e == Estimator::LinkImportance ? std::string(" ") + methodName(m) : "");
+          std::printf("%-24s %8d %6d %14.2f %14.2f %7.0f%%\n", name.c_str(), th, K, rate, raw, 100 * rate / raw);
+          J["ray_rate"][name][std::to_string(th)]["K" + std::to_string(K)] = {
+              {"shadow_mrays_per_s", rate}, {"ratio_to_raw", rate / raw}, {"all_mrays_per_s", r.st.mraysPerSec}};
+        }
       }
     }
 

@@ -1,47 +1,12 @@
 #include "FormFactor.h"
+#include "Sampling.h"
 #include <algorithm>
 
 namespace rg {
 
-namespace {
-// Clip polygon (up to 4 vertices, so at most 5 after one plane) to {q : dot(q - x, n) >= 0}.
-int clipToHalfSpace(const Polygon& p, const Vec3& x, const Vec3& n, Vec3* out) {
-  int m = 0;
-  for (int i = 0; i < p.n; ++i) {
-    const Vec3& a = p.v[i];
-    const Vec3& b = p.v[(i + 1) % p.n];
-    double da = glm::dot(a - x, n), db = glm::dot(b - x, n);
-    if (da >= 0) out[m++] = a;
-    if ((da >= 0) != (db >= 0)) {
-      double t = da / (da - db);
-      out[m++] = a + t * (b - a);
-    }
-  }
-  return m;
-}
-} // namespace
-
 double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p) {
-  const Vec3 np = p.normal();
-  // One-sided polygon: x must lie strictly in front of it.
-  if (!(glm::dot(x - p.v[0], np) > 0)) return 0.0;
-  Vec3 q[6];
-  int m = clipToHalfSpace(p, x, nx, q);
-  if (m < 3) return 0.0;
-  // Lambert: F = (1/2pi) * sum_k gamma_k * (n_x . c_k), c_k the unit normal of the plane
-  // through x and edge k, gamma_k the angle the edge subtends at x.
-  double sum = 0;
-  for (int k = 0; k < m; ++k) {
-    Vec3 a = q[k] - x, b = q[(k + 1) % m] - x;
-    Vec3 c = glm::cross(a, b);
-    double cl = glm::length(c);
-    if (!(cl > 0)) continue;  // edge collinear with x: contributes nothing
-    double gamma = std::atan2(cl, glm::dot(a, b));
-    sum += gamma * glm::dot(nx, c) / cl;
-  }
-  // Vertices CCW around np with x in front give a negative sum with this orientation.
-  double f = -sum / (2.0 * M_PI);
-  return std::clamp(f, 0.0, 1.0);
+  // Lambert's contour formula with horizon clipping lives in Sampling (method D uses it too).
+  return std::clamp(pointToPolygonFormFactor(x, nx, p), 0.0, 1.0);
 }
 
 namespace {

@@ -298,7 +298,8 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m
     m = Method::B;  // D needs a fully visible link; otherwise sample it
   }
   if (m == Method::A) {
-    Vec3 y = j.poly.sampleUniform(rng.uniform(), rng.uniform());
+    const double u1 = rng.uniform(), u2 = rng.uniform();  // fixed order: argument order is unspecified
+    Vec3 y = j.poly.sampleUniform(u1, u2);
     Vec3 d = y - x;
     double r2 = glm::dot(d, d);
     if (!(r2 > 0)) return RGB(0.0);
@@ -327,7 +328,8 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m
   }
   SolidAngleSampler sa(x, j.poly);
   if (!sa.valid()) return RGB(0.0);
-  Vec3 d = sa.sample(rng.uniform(), rng.uniform());
+  const double u1 = rng.uniform(), u2 = rng.uniform();
+  Vec3 d = sa.sample(u1, u2);
   double c = glm::dot(d, n);
   if (c <= 0) return RGB(0.0);
   double t;
@@ -366,7 +368,8 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
       auto light = [&](int e) {
         SolidAngleSampler sa(x, el[e].poly);
         if (!sa.valid()) return RGB(0.0);
-        Vec3 d = sa.sample(rng.uniform(), rng.uniform());
+        const double u1 = rng.uniform(), u2 = rng.uniform();
+  Vec3 d = sa.sample(u1, u2);
         double c = glm::dot(d, n);
         if (c <= 0) return RGB(0.0);
         double t = planeDistance(x, d, el[e].poly, el[e].normal);

@@ -107,8 +107,10 @@ void RadiositySolver::evaluateLink(Link& l) const {
   int contrib = 0, seen = 0;
   for (int i = 0; i < n; ++i) {
     const int ri = i, si = perm[i];
-    Vec3 x = r.poly.sampleUniform((ri % k + rng.uniform()) / k, (ri / k + rng.uniform()) / k);
-    Vec3 y = s.poly.sampleUniform((si % k + rng.uniform()) / k, (si / k + rng.uniform()) / k);
+    // Draw in a fixed order (the order of evaluation of function arguments is unspecified).
+    const double a1 = rng.uniform(), a2 = rng.uniform(), b1 = rng.uniform(), b2 = rng.uniform();
+    Vec3 x = r.poly.sampleUniform((ri % k + a1) / k, (ri / k + a2) / k);
+    Vec3 y = s.poly.sampleUniform((si % k + b1) / k, (si / k + b2) / k);
     Vec3 d = y - x;
     double d2 = glm::dot(d, d);
     if (!(d2 > 0)) continue;

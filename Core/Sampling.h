@@ -105,7 +105,8 @@ double triangleSolidAngle(const Vec3& x, const Vec3& a, const Vec3& b, const Vec
 /// the sub-triangle (A, B, C') of area u1*Omega with C' on the arc AC, u2 picks the point on the
 /// arc B C' uniformly in cosine. The closed form for C' is rewritten (see Sampling.cpp) so that
 /// the arc length AC' comes from an atan2 with no cancelling difference, and every "1 - cos" is
-/// computed as a squared chord; samples of triangles down to ~1e-18 sr keep their distribution.
+/// computed as a squared chord: the distribution holds for tiny triangles (tested by chi-square
+/// at 1e-15 sr; at 1e-19 sr the samples still land on the triangle).
 /// Vertex order does not matter. valid() is false (solidAngle() ~ 0, or x in the plane, or a
 /// degenerate triangle): then sample() returns the direction to the centroid (or +z) and pdf() 0.
 class SphericalTriangle {
@@ -253,8 +254,9 @@ private:
 /// clipped to the half-space in front of x's tangent plane (gamma_k the angle the edge subtends at
 /// x, c_k the unit normal of the plane through x and the edge). Returns 0 if x is behind or in
 /// p's plane, if p lies entirely below x's horizon, or for a degenerate p. Result in [0, pi].
-/// Each term is formed from atan2(|P x Q|, P.Q) and (n.(P x Q))/|P x Q|, so tiny edges and x
-/// very close to p are harmless.
+/// Each term is formed from atan2(|P x Q|, P.Q) and (n.(P x Q))/|P x Q| with P x Q evaluated as
+/// P x (Q - P): tiny edges and x very close to p are harmless, and a polygon of size a at
+/// distance r keeps a relative accuracy ~eps r/a (not eps (r/a)^2).
 double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p);
 /// Point-to-polygon form factor F(dA_x -> p) = projectedSolidAngle / pi (unoccluded).
 double pointToPolygonFormFactor(const Vec3& x, const Vec3& n, const Polygon& p);

@@ -364,6 +364,25 @@ bool isUnitFinite(const Vec3& d) {
   return std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z) && std::fabs(glm::length(d) - 1) < 1e-12;
 }
 
+/// "The pdf 1/Omega integrates to 1" is "Omega is the measure of the polygon's region": estimate
+/// that measure with directions uniform in an enclosing cone of measure M = 2pi(1 - cosMax),
+/// hits counted by the independent ray test; the hit fraction f has binomial standard error
+/// sqrt(f(1-f)/N); assert Omega/M within 4 of them.
+void expectSolidAngleIsMeasure(const Vec3& x, const Polygon& p, double omega, uint64_t seed, const char* what) {
+  Vec3 axis;
+  double cmax = enclosingConeCos(x, p, axis), M = 2 * kPi * (1 - cmax);
+  Rng rng(seed, 4);
+  const int N = 400000;
+  int hits = 0;
+  for (int i = 0; i < N; ++i) {
+    double u1 = rng.uniform(), u2 = rng.uniform();
+    hits += rayHitsPolygon(x, uniformInCone(axis, cmax, u1, u2), p);
+  }
+  double f = double(hits) / N, fExp = omega / M;
+  EXPECT_GT(fExp, 0.2) << what;  // a reasonably tight cone, so the test has power
+  EXPECT_NEAR(f, fExp, 4 * std::sqrt(fExp * (1 - fExp) / N)) << what;
+}
+
 } // namespace
 
 // =============================================================================================
@@ -485,24 +504,10 @@ TEST(SphericalTriangle, OctantSolidAngleAndSamplesInside) {
 }
 
 TEST(SphericalTriangle, SolidAngleIsMeasureOfRegion) {
-  // "pdf integrates to 1": int 1/Omega over the triangle's region = measure/Omega. Estimate the
-  // measure with directions uniform in an enclosing cone (measure M = 2pi(1 - cosMax)): the
-  // hit fraction f has binomial standard error sqrt(f(1-f)/N); assert within 4 of them.
   Vec3 x(0.1, -0.2, 0.05);
   Polygon p = facing(tri(Vec3(1, 0.2, 0.3), Vec3(-0.3, 1.1, 0.4), Vec3(0.2, 0.1, 1.3)), x);
   SphericalTriangle T(x, p.v[0], p.v[1], p.v[2]);
-  Vec3 axis;
-  double cmax = enclosingConeCos(x, p, axis);
-  double M = 2 * kPi * (1 - cmax);
-  Rng rng(3, 3);
-  const int N = 400000;
-  int hits = 0;
-  for (int i = 0; i < N; ++i) {
-    double u1 = rng.uniform(), u2 = rng.uniform();
-    hits += rayHitsPolygon(x, uniformInCone(axis, cmax, u1, u2), p);
-  }
-  double f = double(hits) / N, fExp = T.solidAngle() / M;
-  EXPECT_NEAR(f, fExp, 4 * std::sqrt(fExp * (1 - fExp) / N));
+  expectSolidAngleIsMeasure(x, p, T.solidAngle(), 3, "spherical triangle");
 }
 
 namespace {
@@ -685,22 +690,11 @@ TEST(SphericalRectangle, SolidAngleMatchesClosedFormAndIsRectangle) {
 }
 
 TEST(SphericalRectangle, SolidAngleIsMeasureOfRegion) {
-  // As for the triangle: hit fraction of cone-uniform directions, binomial standard error.
   Vec3 x(0.2, 0.1, 0.0);
   Vec3 corner(-0.6, -0.3, 0.8), e0(1.1, 0, 0.3), e1(0, 0.9, 0);
   Polygon p = facing(quad(corner, corner + e0, corner + e0 + e1, corner + e1), x);
   SphericalRectangle R(x, corner, e0, e1);
-  Vec3 axis;
-  double cmax = enclosingConeCos(x, p, axis), M = 2 * kPi * (1 - cmax);
-  Rng rng(4, 4);
-  const int N = 400000;
-  int hits = 0;
-  for (int i = 0; i < N; ++i) {
-    double u1 = rng.uniform(), u2 = rng.uniform();
-    hits += rayHitsPolygon(x, uniformInCone(axis, cmax, u1, u2), p);
-  }
-  double f = double(hits) / N, fExp = R.solidAngle() / M;
-  EXPECT_NEAR(f, fExp, 4 * std::sqrt(fExp * (1 - fExp) / N));
+  expectSolidAngleIsMeasure(x, p, R.solidAngle(), 4, "spherical rectangle");
 }
 
 TEST(SphericalRectangle, Chi2) {
@@ -762,6 +756,7 @@ TEST(SolidAngleSampler, NonRectangularQuadChi2) {
   double ref = triangleSolidAngle(x, p.v[1], p.v[2], p.v[3]) + triangleSolidAngle(x, p.v[1], p.v[3], p.v[0]);
   EXPECT_NEAR(S.solidAngle() / ref, 1.0, 1e-13);  // either diagonal gives the same total
   EXPECT_NEAR(S.pdf() * S.solidAngle(), 1.0, 1e-15);
+  expectSolidAngleIsMeasure(x, p, S.solidAngle(), 15, "solid angle sampler, quad");
 
   const int K = 6, N = 200000;
   TriGrid g1{p.v[1], p.v[2], p.v[3], K}, g2{p.v[1], p.v[3], p.v[0], K};
