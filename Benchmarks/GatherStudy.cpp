@@ -5,7 +5,9 @@
 //     paper), for the hemisphere (2.1), next-event (2.2) and link importance (2.4, A-D, both
 //     colour modes) estimators; the reference's own variance is subtracted.
 //  3. Thread scaling of the gather.
-// Usage: radgather-study [SCENE] [--size N] [--budget RAYS] [--ref-spp N] [--json FILE]
+// Usage: radgather-study [SCENE] [--size N] [--budget RAYS] [--ref-spp N] [--json FILE] [--images DIR]
+//  --images DIR writes the reference and each equal-ray image as EXR + PNG (one exposure for all),
+//  the comparison of the paper's Figs. 1-4.
 #include "Error.h"
 #include "Gather.h"
 #include "Image.h"
@@ -114,7 +116,7 @@ double rmse(const Image& a, const Image& ref, double* raw) {
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string scenePath = RG_DATA_DIR "/cornell_box.obj", jsonPath;
+  std::string scenePath = RG_DATA_DIR "/cornell_box.obj", jsonPath, imageDir;
   int size = 64, budget = 32, refSpp = 1024;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -126,8 +128,9 @@ int main(int argc, char** argv) {
     else if (a == "--budget") budget = std::stoi(next());
     else if (a == "--ref-spp") refSpp = std::stoi(next());
     else if (a == "--json") jsonPath = next();
+    else if (a == "--images") imageDir = next();
     else if (!a.empty() && a[0] != '-') scenePath = a;
-    else { std::fprintf(stderr, "usage: radgather-study [SCENE] [--size N] [--budget RAYS] [--ref-spp N] [--json FILE]\n"); return 2; }
+    else { std::fprintf(stderr, "usage: radgather-study [SCENE] [--size N] [--budget RAYS] [--ref-spp N] [--json FILE] [--images DIR]\n"); return 2; }
   }
   try {
     Scene sc = loadObj(scenePath);
@@ -174,6 +177,15 @@ int main(int argc, char** argv) {
     for (float v : ref.img.stdErr) refSe += v;
     refSe /= ref.img.stdErr.size();
     std::printf("   reference: %.1f s, mean per-pixel std error %.4g\n", since(tr), refSe);
+    const double ev = autoExposure(ref.img);
+    auto save = [&](const Image& img, std::string name) {
+      if (imageDir.empty()) return;
+      for (auto& ch : name)
+        if (ch == ' ') ch = '_';
+      writeExr(imageDir + "/" + name + ".exr", img);
+      writePng(imageDir + "/" + name + ".png", img, ev);
+    };
+    save(ref.img, "reference");
     J["reference"] = {{"spp", refSpp}, {"mean_std_error", refSe}, {"size", size}};
     struct Cfg { Estimator e; Method m; ColourMode c; };
     const Cfg cfgs[] = {
@@ -198,6 +210,7 @@ int main(int argc, char** argv) {
                   r.st.raysPerSample() * spp, e, raw, r.st.timeRender);
       J["noise"][name] = {{"rays_per_sample", r.st.raysPerSample()}, {"spp", spp}, {"rmse", e}, {"rmse_raw", raw},
                           {"time_s", r.st.timeRender}};
+      save(r.img, name);
       if (c.e == Estimator::NextEvent) rmseNee = e;
       if (c.e == Estimator::LinkImportance && c.m == Method::B && c.c == ColourMode::Balance) rmseLinksB = e;
     }
