@@ -33,8 +33,9 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Raw Embree: rtcOccluded1 between random point pairs on the patches (origins offset off the
-// surfaces the way the gather does), no other work. Returns rays per second.
+// Raw Embree: rtcOccluded1 between random point pairs on two different patches that face each
+// other (the kind of ray the gather casts: x in front of y's patch and y in front of x's), with
+// the ends offset off the surfaces the way the gather does; no other work. Rays per second.
 double rawOcclusionRate(const RadiositySolver& s, int threads, size_t nrays) {
   const auto& el = s.elements();
   const RayScene& rs = s.rayScene();
@@ -42,11 +43,17 @@ double rawOcclusionRate(const RadiositySolver& s, int threads, size_t nrays) {
   Rng rng(1, 1);
   std::vector<float> org(3 * nrays), dir(3 * nrays), tfar(nrays);
   for (size_t i = 0; i < nrays; ++i) {
-    const Element& a = el[rng.next() % P];
-    const Element& b = el[rng.next() % P];
-    Vec3 x = a.poly.sampleUniform(rng.uniform(), rng.uniform()) + rs.offset() * a.normal - rs.centre();
-    Vec3 y = b.poly.sampleUniform(rng.uniform(), rng.uniform()) + rs.offset() * b.normal - rs.centre();
-    Vec3 d = y - x;
+    Vec3 x, y, d;
+    for (;;) {
+      const Element& a = el[rng.next() % P];
+      const Element& b = el[rng.next() % P];
+      if (&a == &b) continue;
+      const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform(), u4 = rng.uniform();
+      x = a.poly.sampleUniform(u1, u2) + rs.offset() * a.normal - rs.centre();
+      y = b.poly.sampleUniform(u3, u4) + rs.offset() * b.normal - rs.centre();
+      d = y - x;
+      if (glm::dot(d, a.normal) > 0 && glm::dot(d, b.normal) < 0) break;
+    }
     double len = glm::length(d);
     d /= len;
     for (int c = 0; c < 3; ++c) { org[3 * i + c] = float(x[c]); dir[3 * i + c] = float(d[c]); }

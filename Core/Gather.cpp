@@ -85,11 +85,31 @@ Vec3 PinholeCamera::direction(double px, double py) const {
 // ---------------------------------------------------------------------------------------------
 // Per receiving leaf: the links of the leaf and of its ancestors, with alias tables
 // ---------------------------------------------------------------------------------------------
+// Packed so that one sample touches one alias cell and one entry: the tables are read at
+// random by every gather sample, and the link store and the elements are much larger.
 struct Gatherer::Table {
-  std::vector<int> links;   // indices into solver.links()
-  AliasTable sum;           // P_j ~ F_j vis_j sum_c L_j^c
-  AliasTable channel[3];    // P^c_j ~ F_j vis_j L_j^c
-  RGB P;                    // sum_j F_j vis_j L_j^c
+  struct Entry {
+    int32_t source;   // source element of the link
+    int32_t full;     // the link is proven fully visible
+    double pmf[4];    // channel 0..2 and summed-channel probabilities of choosing this entry
+  };
+  struct Cell {
+    double keep;    // Vose: keep this bin with this probability, else take alias
+    int32_t alias;
+  };
+  std::vector<Entry> entries;
+  std::vector<Cell> cells[4];  // alias tables: channels 0..2 and 3 = summed channels
+  bool empty[4] = {true, true, true, true};
+  RGB P;                       // sum_j F_j vis_j L_j^c
+  int sample(int c, double u, double& pmf) const {
+    const int n = static_cast<int>(entries.size());
+    double scaled = u * n;
+    int i = std::min(static_cast<int>(scaled), n - 1);
+    const Cell& cell = cells[c][i];
+    int j = (scaled - i) < cell.keep ? i : cell.alias;
+    pmf = entries[j].pmf[c];
+    return j;
+  }
 };
 
 Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
@@ -109,6 +129,21 @@ Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(st
     }
   if (int(emitters_.size()) > opt_.neeSumLimit) emitterTable_ = std::make_unique<AliasTable>(power);
   buildPatchFrames();
+  sampling_.resize(el.size());
+  for (size_t i = 0; i < el.size(); ++i) {
+    const Polygon& p = el[i].poly;
+    if (p.n == 4) {
+      double a1 = triArea(p.v[0], p.v[1], p.v[2]), a2 = triArea(p.v[0], p.v[2], p.v[3]);
+      sampling_[i].firstTriangle = a1 + a2 > 0 ? a1 / (a1 + a2) : 0.5;
+    }
+    if (!el[i].isLeaf()) {
+      double acc = 0;
+      for (int k = 0; k < 3; ++k) {
+        acc += el[el[i].firstChild + k].area;
+        sampling_[i].childCdf[k] = el[i].area > 0 ? acc / el[i].area : (k + 1) / 4.0;
+      }
+    }
+  }
   tables_.resize(el.size());
   tableOnce_.reset(new std::once_flag[el.size()]);
   if (opt_.estimator == Estimator::RadiosityGouraud) buildGouraud();
@@ -120,33 +155,39 @@ const Gatherer::Table& Gatherer::table(int leaf) const {
   std::call_once(tableOnce_[leaf], [&] {
     auto t = std::make_unique<Table>();
     const auto& el = s_.elements();
-    const auto& links = s_.links();
+    std::vector<double> w[4];
     for (int a = leaf; a >= 0; a = el[a].parent) {
       auto [b, e] = s_.linksOf(a);
-      for (const Link* l = b; l != e; ++l) t->links.push_back(static_cast<int>(l - links.data()));
-    }
-    std::vector<double> w[4];
-    for (auto& v : w) v.reserve(t->links.size());
-    for (int li : t->links) {
-      const Link& l = links[li];
-      const double vw = l.vis > 0 ? double(l.vis) : opt_.occludedWeight;
-      const RGB& L = el[l.source].L;
-      double sum = 0;
-      for (int c = 0; c < 3; ++c) {
-        double wc = l.F * vw * L[c];
-        w[c].push_back(wc);
-        sum += wc;
+      for (const Link* l = b; l != e; ++l) {
+        // P_j ~ F_pj * vis_pj * L_j (paper eq. 7, with the link's visibility); links found
+        // occluded keep a small defensive weight, so the estimator stays unbiased.
+        const double vw = l->vis > 0 ? double(l->vis) : opt_.occludedWeight;
+        const RGB& L = el[l->source].L;
+        double sum = 0;
+        for (int c = 0; c < 3; ++c) {
+          double wc = l->F * vw * L[c];
+          w[c].push_back(wc);
+          sum += wc;
+        }
+        w[3].push_back(sum);
+        t->entries.push_back({l->source, l->cls == VisClass::Full ? 1 : 0, {0, 0, 0, 0}});
       }
-      w[3].push_back(sum);
     }
-    for (int c = 0; c < 3; ++c) {
-      t->channel[c] = AliasTable(w[c]);
-      t->P[c] = t->channel[c].totalWeight();
+    const size_t n = t->entries.size();
+    for (int c = 0; c < 4; ++c) t->cells[c].assign(n, Table::Cell{1.0, 0});
+    for (int c = 0; c < 4; ++c) {
+      AliasTable at(w[c]);
+      t->empty[c] = at.empty();
+      if (c < 3) t->P[c] = at.totalWeight();
+      if (at.empty()) continue;
+      for (size_t i = 0; i < n; ++i) {
+        t->entries[i].pmf[c] = at.pmf(int(i));
+        t->cells[c][i].keep = at.keepProbability(int(i));
+        t->cells[c][i].alias = at.aliasOf(int(i));
+      }
     }
-    t->sum = AliasTable(w[3]);
     tablesBuilt_.fetch_add(1, std::memory_order_relaxed);
-    tableBytes_.fetch_add(t->links.size() * (sizeof(int) + 4 * (2 * sizeof(double) + sizeof(int))),
-                          std::memory_order_relaxed);
+    tableBytes_.fetch_add(n * (sizeof(Table::Entry) + 4 * sizeof(Table::Cell)), std::memory_order_relaxed);
     tables_[leaf] = std::move(t);
   });
   return *tables_[leaf];
@@ -273,7 +314,7 @@ RGB Gatherer::analyticIrradiance(const Vec3& x, int leaf) const {
   const Table& t = table(leaf);
   const Vec3& n = s_.elements()[leaf].normal;
   RGB sum(0.0);
-  for (int li : t.links) sum += analyticTerm(x, n, s_.links()[li].source);
+  for (const auto& e : t.entries) sum += analyticTerm(x, n, e.source);
   return sum;
 }
 
@@ -288,18 +329,30 @@ RGB Gatherer::sampleTerm(const Vec3& x, const Vec3& n, int j, const Vec3& dir, d
 }
 
 // One unbiased estimate of the term integral_{A_j} L~ G dA_y for the link's source j.
-RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m, Rng& rng,
+RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
                            uint64_t rays[3]) const {
   const auto& el = s_.elements();
-  const Element& j = el[l.source];
+  const Element& j = el[source];
   const RayScene& rs = s_.rayScene();
   if (m == Method::D) {
-    if (l.cls == VisClass::Full) return analyticTerm(x, n, l.source);
+    if (full) return analyticTerm(x, n, source);
     m = Method::B;  // D needs a fully visible link; otherwise sample it
   }
   if (m == Method::A) {
+    // A point uniform in j's area: descend to a leaf choosing children by area (one uniform,
+    // remapped at each level), then uniform in the leaf. No point location is needed.
+    double u0 = rng.uniform();
+    int leaf = source;
+    while (!el[leaf].isLeaf()) {
+      const auto& cdf = sampling_[leaf].childCdf;  // one cache line instead of four elements
+      int k = 0;
+      while (k < 3 && u0 >= cdf[k]) ++k;
+      const double lo = k ? cdf[k - 1] : 0.0, hi = k < 3 ? cdf[k] : 1.0;
+      u0 = std::min((u0 - lo) / (hi - lo), 0x1.fffffffffffffp-1);
+      leaf = el[leaf].firstChild + k;
+    }
     const double u1 = rng.uniform(), u2 = rng.uniform();  // fixed order: argument order is unspecified
-    Vec3 y = j.poly.sampleUniform(u1, u2);
+    Vec3 y = el[leaf].poly.sampleUniform(u1, u2, sampling_[leaf].firstTriangle);
     Vec3 d = y - x;
     double r2 = glm::dot(d, d);
     if (!(r2 > 0)) return RGB(0.0);
@@ -308,7 +361,7 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m
     if (cx <= 0 || cy <= 0) return RGB(0.0);
     ++rays[1];
     if (!rs.visible(x, n, y, j.normal)) return RGB(0.0);
-    return el[locateLeaf(l.source, y)].L * (j.area * cx * cy / r2);
+    return el[leaf].L * (j.area * cx * cy / r2);
   }
   if (m == Method::C) {
     CosineBoxSampler cb(x, n, j.poly);
@@ -317,7 +370,7 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m
     Vec3 d = cb.sampleRejection(rng, opt_.maxRejection, &accepted);
     if (accepted) {
       double t;
-      RGB L = sampleTerm(x, n, l.source, d, t);
+      RGB L = sampleTerm(x, n, source, d, t);
       if (!(t > 0)) return RGB(0.0);
       ++rays[1];
       if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
@@ -333,7 +386,7 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m
   double c = glm::dot(d, n);
   if (c <= 0) return RGB(0.0);
   double t;
-  RGB L = sampleTerm(x, n, l.source, d, t);
+  RGB L = sampleTerm(x, n, source, d, t);
   if (!(t > 0)) return RGB(0.0);
   ++rays[1];
   if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
@@ -391,21 +444,20 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
     case Estimator::FormFactors: {
       const Table& tb = table(leaf);
       RGB sum(0.0);
-      for (int li : tb.links) {
-        const Link& l = s_.links()[li];
-        if (el[l.source].L.isBlack()) continue;
-        sum += estimateLink(x, n, l, Method::D, rng, rays);  // D: analytic if fully visible, else B
+      for (const auto& e : tb.entries) {
+        if (el[e.source].L.isBlack()) continue;
+        sum += estimateLink(x, n, e.source, e.full, Method::D, rng, rays);  // D: analytic if full, else B
       }
       return sum;
     }
     case Estimator::LinkImportance: {
       const Table& tb = table(leaf);
-      if (tb.sum.empty()) return RGB(0.0);
+      if (tb.empty[3]) return RGB(0.0);
       int j = -1;
       double pj = 0;
       const double uc = strata > 1 ? (stratum + rng.uniform()) / strata : rng.uniform();
       if (opt_.colour == ColourMode::Sum) {
-        j = tb.sum.sample(uc, &pj);
+        j = tb.sample(3, uc, pj);
       } else {
         // Balance heuristic (Veach & Guibas 1995) over the three channel pdfs, with the
         // pixel's samples allotted to the channels in proportion to P^c (stratified over the
@@ -417,13 +469,15 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
           acc += tb.P[c] / tot;
           if (uc < acc) { ch = c; break; }
         }
-        while (tb.channel[ch].empty()) ch = (ch + 1) % 3;
-        j = tb.channel[ch].sample(rng.uniform());
-        for (int c = 0; c < 3; ++c) pj += (tb.P[c] / tot) * tb.channel[c].pmf(j);
+        while (tb.empty[ch]) ch = (ch + 1) % 3;
+        double unused;
+        j = tb.sample(ch, rng.uniform(), unused);
+        const auto& pm = tb.entries[j].pmf;
+        pj = (tb.P[0] * pm[0] + tb.P[1] * pm[1] + tb.P[2] * pm[2]) / tot;
       }
       if (j < 0 || !(pj > 0)) return RGB(0.0);
-      const Link& l = s_.links()[tb.links[j]];
-      return estimateLink(x, n, l, opt_.method, rng, rays) * (1.0 / pj);
+      const auto& e = tb.entries[j];
+      return estimateLink(x, n, e.source, e.full, opt_.method, rng, rays) * (1.0 / pj);
     }
     default: return RGB(0.0);
   }

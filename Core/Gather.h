@@ -119,7 +119,7 @@ private:
   void buildPatchFrames();
   void patchParams(int patch, const Vec3& y, double& a, double& b) const;
   const Table& table(int leaf) const;
-  RGB estimateLink(const Vec3& x, const Vec3& n, const Link& l, Method m, Rng& rng,
+  RGB estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
                    uint64_t rays[3]) const;
   RGB sampleTerm(const Vec3& x, const Vec3& n, int source, const Vec3& dir, double& t) const;
   RGB analyticTerm(const Vec3& x, const Vec3& n, int source) const;
@@ -136,7 +136,12 @@ private:
   mutable std::atomic<uint64_t> tablesBuilt_{0};
   mutable std::atomic<uint64_t> tableBytes_{0};
   std::vector<std::array<RGB, 4>> cornerL_;
-  std::vector<PatchFrame> frames_;  ///< Gouraud: radiance at each leaf corner
+  std::vector<PatchFrame> frames_;
+  struct ElementSampling {
+    double childCdf[3] = {0.25, 0.5, 0.75};  ///< cumulative area fractions of children 0..2
+    double firstTriangle = 0.5;              ///< quads: area(v0 v1 v2) / area
+  };
+  std::vector<ElementSampling> sampling_;  ///< Gouraud: radiance at each leaf corner
 };
 
 } // namespace rg

@@ -44,6 +44,9 @@ struct Polygon {
   /// Map (s,t) in [0,1)^2 to a point, uniform in area (triangles: square-to-triangle;
   /// convex quads: split into two triangles chosen by area).
   Vec3 sampleUniform(double s, double t) const;
+  /// The same with the probability of the first triangle (v0 v1 v2) of a quad precomputed
+  /// (area(v0,v1,v2) / area()); for triangles it is ignored.
+  Vec3 sampleUniform(double s, double t, double firstTriangle) const;
 };
 
 inline Vec3 Polygon::normal() const {
@@ -83,12 +86,16 @@ inline Vec3 sampleTriangle(const Vec3& a, const Vec3& b, const Vec3& c, double s
   return b0 * a + b1 * b + (1.0 - b0 - b1) * c;
 }
 
+inline Vec3 Polygon::sampleUniform(double s, double t, double p1) const {
+  if (n == 3) return sampleTriangle(v[0], v[1], v[2], s, t);
+  if (s < p1) return sampleTriangle(v[0], v[1], v[2], s / p1, t);
+  return sampleTriangle(v[0], v[2], v[3], (s - p1) / (1.0 - p1), t);
+}
+
 inline Vec3 Polygon::sampleUniform(double s, double t) const {
   if (n == 3) return sampleTriangle(v[0], v[1], v[2], s, t);
   double a1 = triArea(v[0], v[1], v[2]), a2 = triArea(v[0], v[2], v[3]);
-  double p1 = a1 / (a1 + a2);
-  if (s < p1) return sampleTriangle(v[0], v[1], v[2], s / p1, t);
-  return sampleTriangle(v[0], v[2], v[3], (s - p1) / (1.0 - p1), t);
+  return sampleUniform(s, t, a1 / (a1 + a2));
 }
 
 /// Axis-aligned bounding box.

@@ -236,6 +236,10 @@ public:
   double pmf(int i) const { return (i >= 0 && i < size()) ? pmf_[i] : 0.0; }
   /// Sum of the weights the table was built from (0 if empty).
   double totalWeight() const { return total_; }
+  /// The table itself, for callers that pack it with their own data: bin i keeps i with
+  /// probability keepProbability(i), else gives aliasOf(i).
+  double keepProbability(int i) const { return prob_[i]; }
+  int aliasOf(int i) const { return alias_[i]; }
 
 private:
   std::vector<double> pmf_;   // normalised probabilities
