@@ -8,6 +8,8 @@
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 using namespace rg;
 using namespace rgtest;
@@ -265,4 +267,60 @@ TEST(Gather, LocateLeafFindsTheContainingLeaf) {
     }
   }
   EXPECT_GT(deep, checked / 10);
+}
+
+// Radiosity display (2.5): flat and Gouraud images of the uniform furnace solution are the
+// constant itself; and Gouraud shading is continuous: for every pair of leaves of one input
+// face sharing a whole edge, the two interpolations agree at the edge's midpoint (to 1e-9
+// relative: both are the same two vertex averages, interpolated linearly along the edge).
+TEST(Gather, RadiosityDisplayFlatAndGouraud) {
+  const double rho = 0.5, Le = 1.5, expect = Le / (1 - rho);
+  {
+    PatchMesh mesh = meshScene(uniformBox(rho, Le));
+    RadiosityOptions ro;
+    ro.eps = 1e30;
+    ro.tolerance = 1e-14;
+    RadiositySolver s(mesh, ro);
+    s.solve();
+    for (Estimator e : {Estimator::RadiosityFlat, Estimator::RadiosityGouraud}) {
+      GatherOptions o = opts(e);
+      o.width = 16;
+      o.height = 12;
+      o.spp = 4;
+      Gatherer g(s, o);
+      Image img = g.render();
+      for (float v : img.rgb) ASSERT_NEAR(v, expect, 1e-6 * expect) << estimatorName(e);
+      EXPECT_EQ(g.stats().shadowRays + g.stats().hemisphereRays, 0u);
+    }
+  }
+  PatchMesh mesh = meshScene(loadObj(RG_DATA_DIR "/cornell_box.obj"));
+  RadiositySolver s(mesh, RadiosityOptions());
+  s.solve();
+  Gatherer g(s, opts(Estimator::RadiosityGouraud));
+  const auto& el = s.elements();
+  std::map<std::tuple<int, long long, long long, long long, long long, long long, long long>, int> edges;
+  auto key = [](const Vec3& v) { return std::array<long long, 3>{std::llround(v.x * 1e6), std::llround(v.y * 1e6), std::llround(v.z * 1e6)}; };
+  Rng rng(1, 1);
+  uint64_t rays[3] = {0, 0, 0};
+  int pairs = 0, differ = 0;
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf()) continue;
+    const Polygon& p = el[i].poly;
+    for (int k = 0; k < p.n; ++k) {
+      auto a = key(p.v[k]), b = key(p.v[(k + 1) % p.n]);
+      if (b < a) std::swap(a, b);
+      auto t = std::make_tuple(s.patchSourceFace(el[i].patch), a[0], a[1], a[2], b[0], b[1], b[2]);
+      auto it = edges.find(t);
+      if (it == edges.end()) { edges[t] = static_cast<int>(i); continue; }
+      const int jdx = it->second;
+      const Vec3 mid = 0.5 * (p.v[k] + p.v[(k + 1) % p.n]);
+      RGB va = g.sampleRadiance(mid, static_cast<int>(i), rng, 0, 1, nullptr, rays);
+      RGB vb = g.sampleRadiance(mid, jdx, rng, 0, 1, nullptr, rays);
+      ++pairs;
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(va[c] - vb[c]) > 1e-9 * std::max(1.0, std::abs(va[c]))) ++differ;
+    }
+  }
+  EXPECT_GT(pairs, 100);
+  EXPECT_EQ(differ, 0);
 }
