@@ -329,8 +329,27 @@ RGB Gatherer::sampleTerm(const Vec3& x, const Vec3& n, int j, const Vec3& dir, d
 }
 
 // One unbiased estimate of the term integral_{A_j} L~ G dA_y for the link's source j.
+// Samplers for the links of one hit point x, kept while x stays the same: with several gather
+// samples per hit the dominant links are drawn again and again, and building a spherical
+// polygon or (theta,phi)-box sampler costs more than sampling it.
+struct Gatherer::HitCache {
+  static constexpr int kSlots = 16;
+  int saKey[kSlots], cbKey[kSlots];
+  SolidAngleSampler sa[kSlots];
+  CosineBoxSampler cb[kSlots];
+  double cbPsa[kSlots];
+};
+std::unique_ptr<Gatherer::HitCache, void (*)(Gatherer::HitCache*)> Gatherer::makeHitCache() {
+  auto* c = new HitCache;
+  resetHitCache(*c);
+  return {c, [](HitCache* p) { delete p; }};
+}
+void Gatherer::resetHitCache(HitCache& c) {
+  for (int i = 0; i < HitCache::kSlots; ++i) c.saKey[i] = c.cbKey[i] = -1;
+}
+
 RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
-                           uint64_t rays[3]) const {
+                           const double* u, uint64_t rays[3], HitCache* cache) const {
   const auto& el = s_.elements();
   const Element& j = el[source];
   const RayScene& rs = s_.rayScene();
@@ -351,7 +370,9 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
       u0 = std::min((u0 - lo) / (hi - lo), 0x1.fffffffffffffp-1);
       leaf = el[leaf].firstChild + k;
     }
-    const double u1 = rng.uniform(), u2 = rng.uniform();  // fixed order: argument order is unspecified
+    double u1, u2;
+    if (u) { u1 = u[0]; u2 = u[1]; }  // the pixel's stratified pair
+    else { u1 = rng.uniform(); u2 = rng.uniform(); }  // fixed order: argument order is unspecified
     Vec3 y = el[leaf].poly.sampleUniform(u1, u2, sampling_[leaf].firstTriangle);
     Vec3 d = y - x;
     double r2 = glm::dot(d, d);
@@ -364,7 +385,22 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
     return el[leaf].L * (j.area * cx * cy / r2);
   }
   if (m == Method::C) {
-    CosineBoxSampler cb(x, n, j.poly);
+    CosineBoxSampler local;
+    const CosineBoxSampler* cbp = &local;
+    double psa = -1;
+    if (cache) {
+      const int slot = source % HitCache::kSlots;
+      if (cache->cbKey[slot] != source) {
+        cache->cb[slot] = CosineBoxSampler(x, n, j.poly);
+        cache->cbPsa[slot] = cache->cb[slot].valid() ? cache->cb[slot].polygonProjectedSolidAngle() : 0.0;
+        cache->cbKey[slot] = source;
+      }
+      cbp = &cache->cb[slot];
+      psa = cache->cbPsa[slot];
+    } else {
+      local = CosineBoxSampler(x, n, j.poly);
+    }
+    const CosineBoxSampler& cb = *cbp;
     if (!cb.valid()) return RGB(0.0);  // j is behind x or below its horizon: the term is 0
     bool accepted = false;
     Vec3 d = cb.sampleRejection(rng, opt_.maxRejection, &accepted);
@@ -374,14 +410,28 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
       if (!(t > 0)) return RGB(0.0);
       ++rays[1];
       if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
-      return L * cb.polygonProjectedSolidAngle();
+      return L * (psa >= 0 ? psa : cb.polygonProjectedSolidAngle());
     }
     // No acceptance within maxRejection tries: an independent method-B estimate of the same
     // term keeps the estimator unbiased.
   }
-  SolidAngleSampler sa(x, j.poly);
+  SolidAngleSampler local;
+  const SolidAngleSampler* sap = &local;
+  if (cache) {
+    const int slot = source % HitCache::kSlots;
+    if (cache->saKey[slot] != source) {
+      cache->sa[slot] = SolidAngleSampler(x, j.poly);
+      cache->saKey[slot] = source;
+    }
+    sap = &cache->sa[slot];
+  } else {
+    local = SolidAngleSampler(x, j.poly);
+  }
+  const SolidAngleSampler& sa = *sap;
   if (!sa.valid()) return RGB(0.0);
-  const double u1 = rng.uniform(), u2 = rng.uniform();
+  double u1, u2;
+  if (u && m == Method::B) { u1 = u[0]; u2 = u[1]; }  // the pixel's stratified pair
+  else { u1 = rng.uniform(); u2 = rng.uniform(); }
   Vec3 d = sa.sample(u1, u2);
   double c = glm::dot(d, n);
   if (c <= 0) return RGB(0.0);
@@ -394,7 +444,7 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
 }
 
 RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
-                               const double u[2], uint64_t rays[3]) const {
+                               const double u[2], uint64_t rays[3], HitCache* cache) const {
   const auto& el = s_.elements();
   const Element& p = el[leaf];
   const Vec3& n = p.normal;
@@ -446,7 +496,7 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
       RGB sum(0.0);
       for (const auto& e : tb.entries) {
         if (el[e.source].L.isBlack()) continue;
-        sum += estimateLink(x, n, e.source, e.full, Method::D, rng, rays);  // D: analytic if full, else B
+        sum += estimateLink(x, n, e.source, e.full, Method::D, rng, nullptr, rays, cache);  // D: analytic if full, else B
       }
       return sum;
     }
@@ -477,7 +527,7 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
       }
       if (j < 0 || !(pj > 0)) return RGB(0.0);
       const auto& e = tb.entries[j];
-      return estimateLink(x, n, e.source, e.full, opt_.method, rng, rays) * (1.0 / pj);
+      return estimateLink(x, n, e.source, e.full, opt_.method, rng, u, rays, cache) * (1.0 / pj);
     }
     default: return RGB(0.0);
   }
@@ -611,6 +661,7 @@ Image Gatherer::render() {
   auto renderTile = [&](int tile) {
     const int tx = tile % tilesX, ty = tile / tilesX;
     uint64_t rays[3] = {0, 0, 0};
+    auto cache = makeHitCache();
     std::vector<double> pix, dirs;
     std::vector<int> order(N);
     for (int py = ty * T; py < std::min(H, (ty + 1) * T); ++py)
@@ -638,12 +689,14 @@ Image Gatherer::render() {
             } else if (opt_.estimator == Estimator::RadiosityFlat || opt_.estimator == Estimator::RadiosityGouraud) {
               v = sampleRadiance(x, leaf, rng, 0, 1, nullptr, rays);
             } else {
-              // K gather samples at this hit, on strata order[i]*K .. order[i]*K+K-1.
+              // K gather samples at this hit, on strata order[i]*K .. order[i]*K+K-1, sharing
+              // the samplers built for x's links.
+              resetHitCache(*cache);
               RGB I(0.0);
               for (int k = 0; k < K; ++k) {
                 const int s = order[i] * K + k;
                 const double u[2] = {dirs[2 * s], dirs[2 * s + 1]};
-                I += sampleIrradiance(x, leaf, rng, s, N * K, u, rays);
+                I += sampleIrradiance(x, leaf, rng, s, N * K, u, rays, cache.get());
               }
               v = el[leaf].Le + el[leaf].rho * I * (1.0 / (M_PI * K));
             }

@@ -100,11 +100,16 @@ public:
   /// One sample of I(x) = integral L~ G dA at surface point x of leaf element `leaf`
   /// (normal of the element), with the configured estimator. `rays` counts the rays cast.
   /// `stratum`/`strata` stratify the choices over a pixel's samples (0/1: none).
+  /// `cache`, if given, keeps the samplers built for x's links across calls at the same x
+  /// (call resetHitCache when x changes).
+  struct HitCache;
   RGB sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
-                       const double u[2], uint64_t rays[3]) const;
+                       const double u[2], uint64_t rays[3], HitCache* cache = nullptr) const;
   /// Full estimate of L(x) for one sample (Le + rho/pi * I).
   RGB sampleRadiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
                      const double u[2], uint64_t rays[3]) const;
+  static std::unique_ptr<HitCache, void (*)(HitCache*)> makeHitCache();
+  static void resetHitCache(HitCache& c);
 
   /// Leaf element under element e that contains point y (y in e's plane).
   int locateLeaf(int e, const Vec3& y) const;
@@ -120,7 +125,7 @@ private:
   void patchParams(int patch, const Vec3& y, double& a, double& b) const;
   const Table& table(int leaf) const;
   RGB estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
-                   uint64_t rays[3]) const;
+                   const double* u, uint64_t rays[3], HitCache* cache) const;
   RGB sampleTerm(const Vec3& x, const Vec3& n, int source, const Vec3& dir, double& t) const;
   RGB analyticTerm(const Vec3& x, const Vec3& n, int source) const;
   RGB gouraud(const Vec3& x, int leaf) const;
