@@ -17,6 +17,7 @@ endif()
 
 option(RADGATHER_BUILD_TESTING "Build the tests" ON)
 option(RADGATHER_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(RADGATHER_BUILD_FILTERS "Build the VTK filters, the Python package radgather and the ParaView plugin (needs paraview-dev)" ON)
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
@@ -31,6 +32,9 @@ find_package(PNG REQUIRED)
 
 add_subdirectory(Core)
 add_subdirectory(Apps)
+if(RADGATHER_BUILD_FILTERS)
+  add_subdirectory(Filters)
+endif()
 
 if(RADGATHER_BUILD_TESTING)
   enable_testing()

@@ -12,7 +12,9 @@ PKGS=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libpng-dev zlib1g-dev
   paraview-dev python3-paraview paraview
+  libdouble-conversion-dev libglew-dev
   python3-numpy python3-matplotlib python3-pytest python3-venv python3-pip
+  python3-pooch python3-typing-extensions
   xvfb xauth
 )
 

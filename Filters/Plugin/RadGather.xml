@@ -1,0 +1,290 @@
+<ServerManagerConfiguration>
+  <!-- RadGather: hierarchical radiosity and a per-pixel Monte Carlo final gather.
+       Defaults and ranges suit the bundled Cornell box (Data/cornell_box.obj, millimetres). -->
+  <ProxyGroup name="sources">
+    <SourceProxy name="RadGatherSceneReader" class="vtkRGSceneReader" label="RadGather Scene Reader">
+      <Documentation short_help="Read an OBJ + MTL scene with RadGather materials."
+                     long_help="Reads an OBJ file and its MTL materials into polygons.">
+        Reads an OBJ scene the RadGather way: MTL Kd is the diffuse reflectance (cell array
+        Reflectance), Ke the emitted radiance in W/(m^2 sr) (cell array Emission). A camera line
+        "# radgather-camera eye X Y Z target X Y Z up X Y Z fovy DEG" becomes the field arrays
+        CameraEye, CameraTarget, CameraUp and CameraFovY, which the Gather filter uses.
+      </Documentation>
+      <StringVectorProperty name="FileName" label="File Name" command="SetFileName"
+                            number_of_elements="1" animateable="0" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The OBJ file to read.</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="obj" file_description="RadGather OBJ scene"/>
+      </Hints>
+    </SourceProxy>
+
+    <SourceProxy name="RadGatherEXRReader" class="vtkRGEXRReader" label="RadGather OpenEXR Reader">
+      <Documentation short_help="Read an OpenEXR image (radiance, standard error, samples).">
+        Reads an OpenEXR file into an image with point arrays Radiance (R, G, B), StdError
+        (StdError.R/G/B) and Samples, as written by the Gather filter or radgather render.
+      </Documentation>
+      <StringVectorProperty name="FileName" label="File Name" command="SetFileName"
+                            number_of_elements="1" animateable="0" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The .exr file to read.</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="exr" file_description="RadGather OpenEXR image"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="filters">
+    <SourceProxy name="RadGatherMesher" class="vtkRGMesher" label="RadGather Mesher">
+      <Documentation short_help="Turn polygons into radiosity patches.">
+        Meshes the input polygons into planar triangles and convex quads (CGAL). Materials come
+        from the cell arrays Reflectance and Emission when present, else from the defaults
+        below. The output has cell arrays Reflectance, Emission, Normals, Area, PatchId and
+        SourceFace.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>Polygons to mesh.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="PatchSize" label="Patch Size" command="SetPatchSize"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="560"/>
+        <Documentation>Longest patch edge in scene units (mm for the Cornell box); 0 keeps the
+        input polygons. 95 gives the paper's 366 patches.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="UseCellMaterials" label="Use Cell Materials"
+                         command="SetUseCellMaterials" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Take materials from the Reflectance / Emission cell arrays when the input
+        has them.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="DefaultReflectance" label="Default Reflectance"
+                            command="SetDefaultReflectance" number_of_elements="3"
+                            default_values="0.5 0.5 0.5">
+        <DoubleRangeDomain name="range" min="0 0 0" max="0.999 0.999 0.999"/>
+        <Documentation>Diffuse reflectance (RGB, each in [0,1)) of cells without material
+        arrays.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DefaultEmission" label="Default Emission"
+                            command="SetDefaultEmission" number_of_elements="3"
+                            default_values="0 0 0">
+        <DoubleRangeDomain name="range" min="0 0 0" max="100 100 100"/>
+        <Documentation>Emitted radiance (RGB, W/(m^2 sr)) of cells without material
+        arrays.</Documentation>
+      </DoubleVectorProperty>
+    </SourceProxy>
+
+    <SourceProxy name="RadGatherRadiosity" class="vtkRGRadiosity" label="RadGather Radiosity">
+      <Documentation short_help="Hierarchical radiosity over the patches.">
+        Solves hierarchical radiosity (Hanrahan, Salzman, Aupperle 1991) over the patches of the
+        Mesher. Output 0 (Elements): leaf elements with Radiosity (RGB, pi times Radiance),
+        Radiance, Reflectance, Emission, PatchId, Level. Output 1 (Links): one line per link
+        with FormFactor, Visibility, VisClass, Receiver, Source. Output 2 (Hierarchy): every
+        element with Parent, FirstChild, Level, PatchId, ElementId. Outputs 1 and 2 are the
+        whole solution: save them (.vtp) and the Gather filter can render from the files.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="reflectance" attribute_type="cell" number_of_components="3"/>
+        <Documentation>Patches with Reflectance and Emission cell arrays (the Mesher's output).</Documentation>
+      </InputProperty>
+      <OutputPort name="Elements" index="0"/>
+      <OutputPort name="Links" index="1"/>
+      <OutputPort name="Hierarchy" index="2"/>
+      <DoubleVectorProperty name="Eps" label="Refinement Eps" command="SetEps"
+                            number_of_elements="1" default_values="0.0002">
+        <DoubleRangeDomain name="range" min="0.000001" max="0.01"/>
+        <Documentation>Refine a link when its error estimate exceeds Eps times the total emitted
+        power. Smaller is finer (2e-5: paper scale).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Oracle" label="Refinement Oracle" command="SetOracle"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="BFA (pi L F A)"/>
+          <Entry value="1" text="Form factor spread"/>
+        </EnumerationDomain>
+        <Documentation>Error estimate of a link: brightness-weighted form factor (Hanrahan et
+        al.) or the spread of the point form factor over the receiver.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MinArea" label="Minimum Element Area" command="SetMinArea"
+                            number_of_elements="1" default_values="0.00001">
+        <DoubleRangeDomain name="range" min="0" max="0.01"/>
+        <Documentation>Smallest element area, relative to the total scene area.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Tolerance" label="Tolerance" command="SetTolerance"
+                            number_of_elements="1" default_values="0.00001">
+        <DoubleRangeDomain name="range" min="0.00000001" max="0.01"/>
+        <Documentation>Stop iterating when the relative change of the total power is below
+        this.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="VisRays" label="Shadow Rays Per Link" command="SetVisRays"
+                         number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="1" max="64"/>
+        <Documentation>Stratified shadow rays per link (k x k).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Seed" label="Seed" command="SetSeed" number_of_elements="1"
+                         default_values="1">
+        <IntRangeDomain name="range" min="0" max="1000000"/>
+        <Documentation>Seed of the shadow rays; results do not depend on the thread count.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Threads" label="Threads" command="SetThreads"
+                         number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="64"/>
+        <Documentation>Worker threads (0: all cores).</Documentation>
+      </IntVectorProperty>
+    </SourceProxy>
+
+    <SourceProxy name="RadGatherGather" class="vtkRGGather" label="RadGather Final Gather">
+      <Documentation short_help="Per-pixel Monte Carlo final gather of a radiosity solution.">
+        Renders an image from the radiosity solution (Bekaert, Dutre, Willems 1996): point
+        arrays Radiance (RGB), StdError (RGB, per-pixel standard error) and Samples. Connect
+        Hierarchy to output 2 and Links to output 1 of the Radiosity filter, or to the same
+        data read from files. The camera is the scene's when it has one (Use Scene Camera),
+        else the properties below.
+      </Documentation>
+      <InputProperty name="Hierarchy" label="Hierarchy" port_index="0" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>All elements (Radiosity output 2, "Hierarchy").</Documentation>
+      </InputProperty>
+      <InputProperty name="Links" label="Links" port_index="1" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>The links (Radiosity output 1, "Links").</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="Estimator" label="Estimator" command="SetEstimator"
+                         number_of_elements="1" default_values="3">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Hemisphere (cosine)"/>
+          <Entry value="1" text="Next-event estimation"/>
+          <Entry value="2" text="Per-pixel form factors"/>
+          <Entry value="3" text="Link importance sampling"/>
+          <Entry value="4" text="Radiosity (flat)"/>
+          <Entry value="5" text="Radiosity (Gouraud)"/>
+        </EnumerationDomain>
+        <Documentation>Monte Carlo estimator of the irradiance at each visible point.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Method" label="Link Sampling Method" command="SetMethod"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="A: area"/>
+          <Entry value="1" text="B: solid angle"/>
+          <Entry value="2" text="C: cosine-box rejection"/>
+          <Entry value="3" text="D: analytic"/>
+        </EnumerationDomain>
+        <Documentation>How a point on the chosen link's source is sampled (links estimator).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Colour" label="Colour Handling" command="SetColour"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Sum of channels"/>
+          <Entry value="1" text="Balance heuristic"/>
+        </EnumerationDomain>
+        <Documentation>How the link choice treats the three colour channels (links estimator).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Spp" label="Samples Per Pixel" command="SetSpp"
+                         number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="1" max="1024"/>
+        <Documentation>Stratified, jittered samples per pixel.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Seed" label="Seed" command="SetSeed" number_of_elements="1"
+                         default_values="1">
+        <IntRangeDomain name="range" min="0" max="1000000"/>
+        <Documentation>Seed of the pixel samples.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Width" label="Width" command="SetWidth" number_of_elements="1"
+                         default_values="256">
+        <IntRangeDomain name="range" min="16" max="2048"/>
+        <Documentation>Image width in pixels.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Height" label="Height" command="SetHeight" number_of_elements="1"
+                         default_values="256">
+        <IntRangeDomain name="range" min="16" max="2048"/>
+        <Documentation>Image height in pixels.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="UseSceneCamera" label="Use Scene Camera" command="SetUseSceneCamera"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Use the camera stored in the scene (CameraEye etc. field arrays) when
+        there is one.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Eye" label="Camera Eye" command="SetEye" number_of_elements="3"
+                            default_values="278 273 -800">
+        <DoubleRangeDomain name="range"/>
+        <Documentation>Camera position (scene units).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Target" label="Camera Target" command="SetTarget"
+                            number_of_elements="3" default_values="278 273 0">
+        <DoubleRangeDomain name="range"/>
+        <Documentation>Point the camera looks at.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Up" label="Camera Up" command="SetUp" number_of_elements="3"
+                            default_values="0 1 0">
+        <DoubleRangeDomain name="range"/>
+        <Documentation>Up direction of the camera.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FovY" label="Vertical Field Of View" command="SetFovY"
+                            number_of_elements="1" default_values="39.3077">
+        <DoubleRangeDomain name="range" min="1" max="170"/>
+        <Documentation>Vertical field of view in degrees.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Threads" label="Threads" command="SetThreads"
+                         number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="64"/>
+        <Documentation>Worker threads (0: all cores); the image does not depend on it.</Documentation>
+      </IntVectorProperty>
+      <PropertyGroup label="Camera">
+        <Property name="UseSceneCamera"/>
+        <Property name="Eye"/>
+        <Property name="Target"/>
+        <Property name="Up"/>
+        <Property name="FovY"/>
+      </PropertyGroup>
+    </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="writers">
+    <WriterProxy name="RadGatherEXRWriter" class="vtkRGEXRWriter" label="RadGather OpenEXR Writer">
+      <Documentation short_help="Write an image as OpenEXR (radiance, standard error, samples).">
+        Writes the Radiance, StdError and Samples point arrays of a 2-D image as 32-bit float
+        OpenEXR channels R, G, B, StdError.R/G/B and Samples.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
+                            panel_visibility="never">
+        <Documentation>The .exr file to write.</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <WriterFactory extensions="exr" file_description="RadGather OpenEXR image"/>
+      </Hints>
+    </WriterProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,213 @@
+#include "vtkRGGather.h"
+#include "vtkRGConvert.h"
+
+#include "Error.h"
+
+#include <vtkCamera.h>
+#include <vtkDataObject.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkObjectFactory.h>
+#include <vtkPolyData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <memory>
+
+/// The solver restored from the two inputs, kept while they are unchanged. The mesh must
+/// outlive the solver (the solver keeps a reference to it).
+struct vtkRGGatherCache
+{
+  vtkMTimeType hierarchyTime = 0, linksTime = 0;
+  vtkPolyData* hierarchy = nullptr;
+  vtkPolyData* links = nullptr;
+  rg::PatchMesh mesh;
+  std::unique_ptr<rg::RadiositySolver> solver;
+};
+
+vtkStandardNewMacro(vtkRGGather);
+vtkCxxSetObjectMacro(vtkRGGather, Camera, vtkCamera);
+
+vtkRGGather::vtkRGGather()
+  : Cache(new vtkRGGatherCache)
+{
+  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(1);
+}
+
+vtkRGGather::~vtkRGGather() { this->SetCamera(nullptr); }
+
+vtkMTimeType vtkRGGather::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->Camera)
+  {
+    t = std::max(t, this->Camera->GetMTime());
+  }
+  return t;
+}
+
+void vtkRGGather::SetEstimatorName(const char* name)
+{
+  try
+  {
+    this->SetEstimator(static_cast<int>(rg::parseEstimator(name ? name : "")));
+  }
+  catch (const rg::Error& e)
+  {
+    vtkErrorMacro(<< e.what());
+  }
+}
+
+const char* vtkRGGather::GetEstimatorName()
+{
+  return rg::estimatorName(static_cast<rg::Estimator>(this->Estimator));
+}
+
+void vtkRGGather::SetMethodName(const char* name)
+{
+  try
+  {
+    this->SetMethod(static_cast<int>(rg::parseMethod(name ? name : "")));
+  }
+  catch (const rg::Error& e)
+  {
+    vtkErrorMacro(<< e.what());
+  }
+}
+
+void vtkRGGather::SetColourName(const char* name)
+{
+  try
+  {
+    this->SetColour(static_cast<int>(rg::parseColour(name ? name : "")));
+  }
+  catch (const rg::Error& e)
+  {
+    vtkErrorMacro(<< e.what());
+  }
+}
+
+int vtkRGGather::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  return 1;
+}
+
+int vtkRGGather::RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out)
+{
+  vtkInformation* info = out->GetInformationObject(0);
+  const int ext[6] = { 0, this->Width - 1, 0, this->Height - 1, 0, 0 };
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
+  const double spacing[3] = { 1, 1, 1 }, origin[3] = { 0, 0, 0 };
+  info->Set(vtkDataObject::SPACING(), spacing, 3);
+  info->Set(vtkDataObject::ORIGIN(), origin, 3);
+  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 3);
+  return 1;
+}
+
+int vtkRGGather::RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector*)
+{
+  // The whole solution is needed for any part of the image.
+  for (int port = 0; port < 2; ++port)
+  {
+    if (vtkInformation* info = in[port]->GetInformationObject(0))
+    {
+      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+    }
+  }
+  return 1;
+}
+
+int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out)
+{
+  vtkPolyData* hierarchy = vtkPolyData::GetData(in[0], 0);
+  vtkPolyData* links = vtkPolyData::GetData(in[1], 0);
+  vtkImageData* output = vtkImageData::GetData(out, 0);
+  output->Initialize();
+  vtkRGGatherCache& c = *this->Cache;
+  try
+  {
+    if (!hierarchy || !links)
+    {
+      throw rg::Error("gather: needs the element hierarchy (port 0) and the links (port 1)");
+    }
+    if (!c.solver || c.hierarchy != hierarchy || c.links != links ||
+      c.hierarchyTime != hierarchy->GetMTime() || c.linksTime != links->GetMTime())
+    {
+      c.solver.reset();
+      std::vector<rg::Element> elements;
+      std::vector<rg::Link> ls;
+      rgvtk::polyDataToSolution(hierarchy, links, c.mesh, elements, ls);
+      rg::RadiosityOptions ro;
+      ro.threads = this->Threads;
+      auto solver = std::make_unique<rg::RadiositySolver>(c.mesh, ro);
+      solver->restore(std::move(elements), std::move(ls));
+      c.solver = std::move(solver);
+      c.hierarchy = hierarchy;
+      c.links = links;
+      c.hierarchyTime = hierarchy->GetMTime();
+      c.linksTime = links->GetMTime();
+      ++this->RestoreCount;
+    }
+    this->UpdateProgress(0.02);
+
+    rg::GatherOptions go;
+    go.estimator = static_cast<rg::Estimator>(this->Estimator);
+    go.method = static_cast<rg::Method>(this->Method);
+    go.colour = static_cast<rg::ColourMode>(this->Colour);
+    go.width = this->Width;
+    go.height = this->Height;
+    go.spp = this->Spp;
+    go.seed = static_cast<uint64_t>(this->Seed);
+    go.threads = this->Threads;
+    go.occludedWeight = this->OccludedWeight;
+    if (this->Camera)
+    {
+      double v[3];
+      this->Camera->GetPosition(v);
+      go.camera.eye = rg::Vec3(v[0], v[1], v[2]);
+      this->Camera->GetFocalPoint(v);
+      go.camera.target = rg::Vec3(v[0], v[1], v[2]);
+      this->Camera->GetViewUp(v);
+      go.camera.up = rg::Vec3(v[0], v[1], v[2]);
+      go.camera.fovyDeg = this->Camera->GetViewAngle();
+    }
+    else if (!(this->UseSceneCamera && rgvtk::readCamera(hierarchy->GetFieldData(), go.camera)))
+    {
+      go.camera.eye = rg::Vec3(this->Eye[0], this->Eye[1], this->Eye[2]);
+      go.camera.target = rg::Vec3(this->Target[0], this->Target[1], this->Target[2]);
+      go.camera.up = rg::Vec3(this->Up[0], this->Up[1], this->Up[2]);
+      go.camera.fovyDeg = this->FovY;
+    }
+    rgvtk::Progress progress(this, 0.02, 0.98);
+    go.progress = [&progress](double f) { return progress(f); };
+
+    rg::Gatherer gatherer(*c.solver, go);
+    const rg::Image img = gatherer.render();
+    rgvtk::imageToVtk(img, output);
+  }
+  catch (const std::exception& e)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< e.what());
+    return 0;
+  }
+  return 1;
+}
+
+void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Estimator: " << this->GetEstimatorName() << "\n"
+     << indent << "Method: " << rg::methodName(static_cast<rg::Method>(this->Method)) << "\n"
+     << indent << "Colour: " << rg::colourName(static_cast<rg::ColourMode>(this->Colour)) << "\n"
+     << indent << "Spp: " << this->Spp << "\n"
+     << indent << "Seed: " << this->Seed << "\n"
+     << indent << "Size: " << this->Width << " x " << this->Height << "\n"
+     << indent << "Threads: " << this->Threads << "\n"
+     << indent << "UseSceneCamera: " << this->UseSceneCamera << "\n"
+     << indent << "Camera: " << this->Camera << "\n";
+}

@@ -1,0 +1,179 @@
+/**
+ * @class vtkRGGather
+ * @brief Per-pixel Monte Carlo final gather (rg::Gatherer) of a radiosity solution.
+ *
+ * Inputs: port 0 the element hierarchy (vtkRGRadiosity output port 2), port 1 the links
+ * (vtkRGRadiosity output port 1), either straight from the filter or read back from files.
+ * The solver is rebuilt from them with rg::RadiositySolver::restore and kept while the inputs
+ * do not change, so a new camera or sample count re-runs the gather only.
+ *
+ * Output: a Width x Height vtkImageData (spacing 1, origin 0, first row = bottom of the
+ * picture) with float point arrays Radiance (RGB, W m^-2 sr^-1; the active scalars),
+ * StdError (RGB, standard error of each pixel's estimate) and Samples.
+ *
+ * Camera: a vtkCamera set with SetCamera() (Position, FocalPoint, ViewUp, ViewAngle) wins;
+ * otherwise, with UseSceneCamera on (default), the CameraEye/Target/Up/FovY field arrays of
+ * the hierarchy input (from the OBJ's radgather-camera line); otherwise Eye, Target, Up and
+ * FovY.
+ */
+#ifndef vtkRGGather_h
+#define vtkRGGather_h
+
+#include "RadGatherFiltersModule.h"
+#include "vtkImageAlgorithm.h"
+
+#include <memory>
+
+class vtkCamera;
+struct vtkRGGatherCache;
+
+class RADGATHERFILTERS_EXPORT vtkRGGather : public vtkImageAlgorithm
+{
+public:
+  static vtkRGGather* New();
+  vtkTypeMacro(vtkRGGather, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Estimators, in the order of rg::Estimator.
+  enum EstimatorType
+  {
+    HEMISPHERE = 0,  ///< "hemisphere": cosine-weighted hemisphere sampling
+    NEXT_EVENT,      ///< "nee": emitters sampled explicitly + hemisphere
+    FORM_FACTORS,    ///< "formfactors": sum over the links of L_j F(dA_x -> j)
+    LINKS,           ///< "links": link importance sampling, then Method (default)
+    FLAT,            ///< "flat": the radiosity solution, constant per element
+    GOURAUD          ///< "gouraud": the radiosity solution, interpolated
+  };
+  enum MethodType
+  {
+    METHOD_A = 0, ///< area sampling
+    METHOD_B,     ///< solid angle sampling (default)
+    METHOD_C,     ///< cosine-box rejection
+    METHOD_D      ///< analytic
+  };
+  enum ColourType
+  {
+    COLOUR_SUM = 0, ///< one link choice per channel sum
+    COLOUR_BALANCE  ///< balance heuristic over the channels (default)
+  };
+
+  /// Element hierarchy (port 0) and links (port 1) from algorithm outputs.
+  void SetHierarchyConnection(vtkAlgorithmOutput* a) { this->SetInputConnection(0, a); }
+  void SetLinksConnection(vtkAlgorithmOutput* a) { this->SetInputConnection(1, a); }
+
+  ///@{
+  /// Estimator, one of EstimatorType; default LINKS. SetEstimatorName takes the names of
+  /// rg::parseEstimator (hemisphere, nee, formfactors, links, flat, gouraud).
+  vtkSetClampMacro(Estimator, int, HEMISPHERE, GOURAUD);
+  vtkGetMacro(Estimator, int);
+  void SetEstimatorName(const char* name);
+  const char* GetEstimatorName();
+  ///@}
+
+  ///@{
+  /// Method of the links estimator, METHOD_A..METHOD_D (names A, B, C, D); default B.
+  vtkSetClampMacro(Method, int, METHOD_A, METHOD_D);
+  vtkGetMacro(Method, int);
+  void SetMethodName(const char* name);
+  ///@}
+
+  ///@{
+  /// Colour handling of the links estimator (names sum, balance); default balance.
+  vtkSetClampMacro(Colour, int, COLOUR_SUM, COLOUR_BALANCE);
+  vtkGetMacro(Colour, int);
+  void SetColourName(const char* name);
+  ///@}
+
+  ///@{
+  /// Samples per pixel (stratified, jittered). Default 16.
+  vtkSetClampMacro(Spp, int, 1, 1 << 20);
+  vtkGetMacro(Spp, int);
+  ///@}
+
+  ///@{
+  /// Seed of the pixel sample streams. Default 1.
+  vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
+  vtkGetMacro(Seed, int);
+  ///@}
+
+  ///@{
+  /// Image size in pixels. Default 256 x 256.
+  vtkSetClampMacro(Width, int, 1, 16384);
+  vtkGetMacro(Width, int);
+  vtkSetClampMacro(Height, int, 1, 16384);
+  vtkGetMacro(Height, int);
+  ///@}
+
+  ///@{
+  /// Worker threads; 0 (default) uses all cores. The image is identical for any value.
+  vtkSetClampMacro(Threads, int, 0, 1024);
+  vtkGetMacro(Threads, int);
+  ///@}
+
+  ///@{
+  /// Weight of links the solver found occluded, relative to F*L (keeps the links estimator
+  /// unbiased if the solver's rays missed a gap). Default 0.01.
+  vtkSetClampMacro(OccludedWeight, double, 0.0, 1.0);
+  vtkGetMacro(OccludedWeight, double);
+  ///@}
+
+  ///@{
+  /// Camera used when no vtkCamera is set and the input has no scene camera (or
+  /// UseSceneCamera is off). FovY is the vertical field of view in degrees.
+  vtkSetVector3Macro(Eye, double);
+  vtkGetVector3Macro(Eye, double);
+  vtkSetVector3Macro(Target, double);
+  vtkGetVector3Macro(Target, double);
+  vtkSetVector3Macro(Up, double);
+  vtkGetVector3Macro(Up, double);
+  vtkSetClampMacro(FovY, double, 0.01, 179.0);
+  vtkGetMacro(FovY, double);
+  vtkSetMacro(UseSceneCamera, vtkTypeBool);
+  vtkGetMacro(UseSceneCamera, vtkTypeBool);
+  vtkBooleanMacro(UseSceneCamera, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// A vtkCamera to render from (takes precedence); nullptr to use the properties.
+  void SetCamera(vtkCamera* camera);
+  vtkGetObjectMacro(Camera, vtkCamera);
+  ///@}
+
+  /// Includes the vtkCamera's modification time.
+  vtkMTimeType GetMTime() override;
+
+  /// Times the solver was rebuilt from the inputs (restore), for tests and diagnostics.
+  vtkGetMacro(RestoreCount, int);
+
+protected:
+  vtkRGGather();
+  ~vtkRGGather() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Estimator = LINKS;
+  int Method = METHOD_B;
+  int Colour = COLOUR_BALANCE;
+  int Spp = 16;
+  int Seed = 1;
+  int Width = 256;
+  int Height = 256;
+  int Threads = 0;
+  double OccludedWeight = 0.01;
+  double Eye[3] = { 278.0, 273.0, -800.0 };
+  double Target[3] = { 278.0, 273.0, 0.0 };
+  double Up[3] = { 0.0, 1.0, 0.0 };
+  double FovY = 39.3;
+  vtkTypeBool UseSceneCamera = 1;
+  vtkCamera* Camera = nullptr;
+  int RestoreCount = 0;
+
+private:
+  vtkRGGather(const vtkRGGather&) = delete;
+  void operator=(const vtkRGGather&) = delete;
+  std::unique_ptr<vtkRGGatherCache> Cache;
+};
+
+#endif

@@ -1,0 +1,110 @@
+/**
+ * @class vtkRGRadiosity
+ * @brief Hierarchical radiosity (rg::RadiositySolver) over the patches of vtkRGMesher.
+ *
+ * Input: triangles / convex quads with cell arrays Reflectance and Emission (Normals and
+ * SourceFace are used when present), e.g. the output of vtkRGMesher.
+ *
+ * Outputs (all vtkPolyData, so each can be written to .vtp, or together to .vtm):
+ *  - port 0, "Elements": the leaf elements, cell data Radiosity (RGB, = pi * Radiance,
+ *    W m^-2 per channel), Radiance, Reflectance, Emission, PatchId, Level, ElementId; field
+ *    data with the solver statistics (Elements, Leaves, Links, Iterations, EmittedPower,
+ *    TotalPower, Converged, ...).
+ *  - port 1, "Links": one line per link from the receiver's centroid to the source's, in the
+ *    solver's order, with cell data FormFactor, FormFactorSpread, Visibility, VisClass
+ *    (0 full, 1 partial, 2 occluded), Rays, Receiver and Source (element ids).
+ *  - port 2, "Hierarchy": every element, inner ones too, cell i = element i, with cell data
+ *    ElementId, Parent, FirstChild, Level, PatchId, Normals, Area, Reflectance, Emission,
+ *    Radiance, Irradiance and Radiosity.
+ * Ports 1 and 2 together are the whole solution: vtkRGGather rebuilds the solver from them
+ * (rg::RadiositySolver::restore), also after a round trip through files.
+ * The input's field data (e.g. the camera) is passed to all outputs.
+ */
+#ifndef vtkRGRadiosity_h
+#define vtkRGRadiosity_h
+
+#include "RadGatherFiltersModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+class RADGATHERFILTERS_EXPORT vtkRGRadiosity : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkRGRadiosity* New();
+  vtkTypeMacro(vtkRGRadiosity, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum OracleType
+  {
+    ORACLE_BFA = 0,   ///< estimate pi * L_source * F * A_receiver (Hanrahan et al.)
+    ORACLE_SPREAD = 1 ///< spread of the point form factor over the receiver
+  };
+
+  ///@{
+  /// Refine a link when its error estimate exceeds Eps times the total emitted power.
+  /// Default 2e-4.
+  vtkSetClampMacro(Eps, double, 1e-12, 1.0);
+  vtkGetMacro(Eps, double);
+  ///@}
+
+  ///@{
+  /// Refinement oracle, ORACLE_BFA (default) or ORACLE_SPREAD.
+  vtkSetClampMacro(Oracle, int, ORACLE_BFA, ORACLE_SPREAD);
+  vtkGetMacro(Oracle, int);
+  ///@}
+
+  ///@{
+  /// Smallest element area relative to the total scene area. Default 1e-5.
+  vtkSetClampMacro(MinArea, double, 0.0, 1.0);
+  vtkGetMacro(MinArea, double);
+  ///@}
+
+  ///@{
+  /// Stop the iteration when the relative change of total power is below this. Default 1e-5.
+  vtkSetClampMacro(Tolerance, double, 1e-15, 1.0);
+  vtkGetMacro(Tolerance, double);
+  ///@}
+
+  ///@{
+  /// Seed of the shadow-ray streams (results do not depend on the thread count). Default 1.
+  vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
+  vtkGetMacro(Seed, int);
+  ///@}
+
+  ///@{
+  /// Shadow rays per link (a k x k stratified pattern), 1..255. Default 16.
+  vtkSetClampMacro(VisRays, int, 1, 255);
+  vtkGetMacro(VisRays, int);
+  ///@}
+
+  ///@{
+  /// Gauss points per dimension on the receiver for form factors, 1..8. Default 3.
+  vtkSetClampMacro(QuadOrder, int, 1, 8);
+  vtkGetMacro(QuadOrder, int);
+  ///@}
+
+  ///@{
+  /// Worker threads; 0 (default) uses all cores. The result is identical for any value.
+  vtkSetClampMacro(Threads, int, 0, 1024);
+  vtkGetMacro(Threads, int);
+  ///@}
+
+protected:
+  vtkRGRadiosity();
+  ~vtkRGRadiosity() override = default;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double Eps = 2e-4;
+  int Oracle = ORACLE_BFA;
+  double MinArea = 1e-5;
+  double Tolerance = 1e-5;
+  int Seed = 1;
+  int VisRays = 16;
+  int QuadOrder = 3;
+  int Threads = 0;
+
+private:
+  vtkRGRadiosity(const vtkRGRadiosity&) = delete;
+  void operator=(const vtkRGRadiosity&) = delete;
+};
+
+#endif
