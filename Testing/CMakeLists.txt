@@ -7,3 +7,7 @@ add_test(NAME Python.VtpReadback
 set_tests_properties(Python.VtpReadback PROPERTIES
   ENVIRONMENT "RG_CLI=$<TARGET_FILE:radgather>;RG_DATA_DIR=${PROJECT_SOURCE_DIR}/Data"
   TIMEOUT 300)
+
+if(RADGATHER_BUILD_FILTERS)
+  add_subdirectory(Filters)
+endif()

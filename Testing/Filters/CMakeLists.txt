@@ -1,0 +1,60 @@
+# Tests of the VTK filters, the Python package and the ParaView plugin (issue 4).
+include("${PROJECT_SOURCE_DIR}/Filters/cmake/RadGatherFindVTK.cmake")
+radgather_prepare_vtk()
+find_package(VTK REQUIRED COMPONENTS RenderingCore RenderingOpenGL2 InteractionStyle TestingRendering)
+find_program(RG_XVFB_RUN xvfb-run REQUIRED)
+find_program(RG_PVPYTHON pvpython)
+find_program(RG_PVBATCH pvbatch)
+
+set(rg_baselines "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline")
+set(rg_data "${PROJECT_SOURCE_DIR}/Data")
+set(rg_pytests "${PROJECT_SOURCE_DIR}/Testing/Python")
+set(rg_tmp "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${rg_tmp}")
+
+# ---- C++: the radiosity-coloured mesh against a baseline image (vtkRegressionTestImage) ----
+add_executable(TestRGRendering TestRGRendering.cxx)
+target_link_libraries(TestRGRendering PRIVATE RadGather::Filters VTK::RenderingCore
+  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
+vtk_module_autoinit(TARGETS TestRGRendering MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle)
+
+set(rg_render_cmd ${RG_XVFB_RUN} -a $<TARGET_FILE:TestRGRendering> ${rg_data}/cornell_box.obj
+  -V ${rg_baselines}/TestRGRendering.png -T ${rg_tmp})
+add_test(NAME Filters.Rendering COMMAND ${rg_render_cmd})
+# The same picture without its blue channel must fail the comparison (and say so).
+add_test(NAME Filters.RenderingDropBlueFails COMMAND ${rg_render_cmd} --drop-blue)
+set_tests_properties(Filters.RenderingDropBlueFails PROPERTIES
+  PASS_REGULAR_EXPRESSION "vtkRegressionTestImage: failed \\(blue dropped\\)")
+set_tests_properties(Filters.Rendering Filters.RenderingDropBlueFails PROPERTIES TIMEOUT 120)
+
+# ---- Python: pytest with Debian's /usr/bin/python3 and the build's radgather package ------
+set(rg_pyenv
+  "PYTHONPATH=${RADGATHER_PYTHONPATH}"
+  "RG_CLI=$<TARGET_FILE:radgather>"
+  "RG_DATA_DIR=${rg_data}"
+  "RG_BASELINE_DIR=${rg_baselines}"
+  "RG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "RG_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  "RG_XVFB_RUN=${RG_XVFB_RUN}")
+foreach(t IN ITEMS filters image_compare progress pyvista)
+  add_test(NAME Python.${t}
+    COMMAND ${RG_SYSTEM_PYTHON} -m pytest -q -rs -p no:cacheprovider ${rg_pytests}/test_${t}.py)
+  set_tests_properties(Python.${t} PROPERTIES ENVIRONMENT "${rg_pyenv}" TIMEOUT 600)
+endforeach()
+# pip cannot reach PyPI: pytest skips the pyvista tests and ctest reports them as skipped.
+set_tests_properties(Python.pyvista PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED \\[[0-9]+\\].*PyPI")
+
+# ---- ParaView: import in pvpython, the plugin in pvbatch on the Cornell box ----------------
+if(RG_PVPYTHON)
+  add_test(NAME ParaView.pvpythonImport
+    COMMAND ${RG_PVPYTHON} --force-offscreen-rendering ${rg_pytests}/pv_import.py)
+  set_tests_properties(ParaView.pvpythonImport PROPERTIES ENVIRONMENT "${rg_pyenv}" TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "radgather import ok")
+endif()
+if(RG_PVBATCH)
+  add_test(NAME ParaView.pvbatchPlugin
+    COMMAND ${RG_XVFB_RUN} -a ${RG_PVBATCH} ${rg_pytests}/pv_plugin_pipeline.py
+            ${RADGATHER_PLUGIN_FILE} ${rg_data}/cornell_box.obj ${rg_baselines}/cornell_links_64.exr)
+  set_tests_properties(ParaView.pvbatchPlugin PROPERTIES ENVIRONMENT "${rg_pyenv}" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "pvbatch pipeline ok")
+endif()
