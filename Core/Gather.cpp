@@ -239,6 +239,25 @@ void Gatherer::buildPatchFrames() {
   }
 }
 
+// Inverse of the bilinear map (u,v) -> u(1-v) q1 + uv q2 + (1-u)v q3 (q0 at the origin) at X,
+// by Newton's method from the centre.
+static void inverseBilinear(const glm::dvec2& q1, const glm::dvec2& q2, const glm::dvec2& q3,
+                            const glm::dvec2& X, double& u, double& v) {
+  u = 0.5;
+  v = 0.5;
+  for (int it = 0; it < 20; ++it) {
+    glm::dvec2 r = u * (1 - v) * q1 + u * v * q2 + (1 - u) * v * q3 - X;
+    glm::dvec2 fu = (1 - v) * q1 + v * (q2 - q3);
+    glm::dvec2 fv = (1 - u) * q3 + u * (q2 - q1);
+    double det = fu.x * fv.y - fu.y * fv.x;
+    if (!(std::abs(det) > 0)) break;
+    double du = (r.x * fv.y - r.y * fv.x) / det, dv = (fu.x * r.y - fu.y * r.x) / det;
+    u -= du;
+    v -= dv;
+    if (std::abs(du) + std::abs(dv) < 1e-13) break;
+  }
+}
+
 void Gatherer::patchParams(int p, const Vec3& y, double& a, double& b) const {
   const PatchFrame& f = frames_[p];
   const glm::dvec2 X(glm::dot(y - f.o, f.t), glm::dot(y - f.o, f.b));
@@ -248,20 +267,7 @@ void Gatherer::patchParams(int p, const Vec3& y, double& a, double& b) const {
     b = f.det != 0 ? (f.q1.x * X.y - f.q1.y * X.x) / f.det : 0;
     return;
   }
-  double u = 0.5, v = 0.5;
-  for (int it = 0; it < 20; ++it) {
-    glm::dvec2 r = u * (1 - v) * f.q1 + u * v * f.q2 + (1 - u) * v * f.q3 - X;
-    glm::dvec2 fu = (1 - v) * f.q1 + v * (f.q2 - f.q3);
-    glm::dvec2 fv = (1 - u) * f.q3 + u * (f.q2 - f.q1);
-    double det = fu.x * fv.y - fu.y * fv.x;
-    if (!(std::abs(det) > 0)) break;
-    double du = (r.x * fv.y - r.y * fv.x) / det, dv = (fu.x * r.y - fu.y * r.x) / det;
-    u -= du;
-    v -= dv;
-    if (std::abs(du) + std::abs(dv) < 1e-13) break;
-  }
-  a = u;
-  b = v;
+  inverseBilinear(f.q1, f.q2, f.q3, X, a, b);
 }
 
 // Descends the quadtree with the parameters of y: children are the bilinear quarters of a quad
@@ -601,19 +607,8 @@ RGB Gatherer::gouraud(const Vec3& x, int leaf) const {
   Vec3 t, b;
   makeFrame(e.normal, t, b);
   auto P2 = [&](const Vec3& v) { return glm::dvec2(glm::dot(v - p.v[0], t), glm::dot(v - p.v[0], b)); };
-  glm::dvec2 q0 = P2(p.v[0]), q1 = P2(p.v[1]), q2 = P2(p.v[2]), q3 = P2(p.v[3]), X = P2(x);
-  double u = 0.5, v = 0.5;
-  for (int it = 0; it < 20; ++it) {
-    glm::dvec2 f = (1 - u) * (1 - v) * q0 + u * (1 - v) * q1 + u * v * q2 + (1 - u) * v * q3 - X;
-    glm::dvec2 fu = (1 - v) * (q1 - q0) + v * (q2 - q3);
-    glm::dvec2 fv = (1 - u) * (q3 - q0) + u * (q2 - q1);
-    double det = fu.x * fv.y - fu.y * fv.x;
-    if (!(std::abs(det) > 0)) break;
-    double du = (f.x * fv.y - f.y * fv.x) / det, dv = (fu.x * f.y - fu.y * f.x) / det;
-    u -= du;
-    v -= dv;
-    if (std::abs(du) + std::abs(dv) < 1e-12) break;
-  }
+  double u, v;
+  inverseBilinear(P2(p.v[1]), P2(p.v[2]), P2(p.v[3]), P2(x), u, v);
   u = std::clamp(u, 0.0, 1.0);
   v = std::clamp(v, 0.0, 1.0);
   return c[0] * ((1 - u) * (1 - v)) + c[1] * (u * (1 - v)) + c[2] * (u * v) + c[3] * ((1 - u) * v);

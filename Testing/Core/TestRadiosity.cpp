@@ -29,6 +29,14 @@ RadiosityOptions fastOptions() {
   o.maxIterations = 2000;
   return o;
 }
+
+// No refinement (patch-level links only), iterated to a relative change of 1e-14.
+RadiosityOptions patchLevelOptions() {
+  RadiosityOptions o = fastOptions();
+  o.eps = 1e30;
+  o.tolerance = 1e-14;
+  return o;
+}
 } // namespace
 
 // Furnace, uniform emission, patch-level links: a closed box with reflectance rho and emission
@@ -39,10 +47,7 @@ RadiosityOptions fastOptions() {
 TEST(Radiosity, FurnaceUniformEmissionPatchLevel) {
   const double rho = 0.6, E = 2.0;
   PatchMesh mesh = meshScene(uniformBox(rho, E, 3.0, Vec3(-1, 2, 5)));
-  RadiosityOptions o = fastOptions();
-  o.eps = 1e30;
-  o.tolerance = 1e-14;
-  RadiositySolver s(mesh, o);
+  RadiositySolver s(mesh, patchLevelOptions());
   s.solve();
   ASSERT_TRUE(s.stats().converged);
   ASSERT_EQ(s.stats().elements, 6);
@@ -107,10 +112,7 @@ TEST(Radiosity, FurnaceUnevenEmissionMean) {
   int lit = addMaterial(sc, RGB(rho), RGB(3.0, 1.5, 0.75));
   const int mats[6] = {dark, dark, lit, dark, dark, dark};
   PatchMesh mesh = meshScene(closedBox(1.0, Vec3(0.0), mats, sc));
-  RadiosityOptions o = fastOptions();
-  o.eps = 1e30;
-  o.tolerance = 1e-14;
-  RadiositySolver s(mesh, o);
+  RadiositySolver s(mesh, patchLevelOptions());
   s.solve();
   ASSERT_TRUE(s.stats().converged);
   std::vector<double> col(6, 0.0);
