@@ -354,13 +354,47 @@ void Gatherer::resetHitCache(HitCache& c) {
   for (int i = 0; i < HitCache::kSlots; ++i) c.saKey[i] = c.cbKey[i] = -1;
 }
 
+struct Gatherer::ShadowBatch {
+  int n = 0;
+  Vec3 o[16], d[16];
+  double tmax[16];
+  RGB value[16];
+  RGB accum{0.0};
+};
+
+void Gatherer::flushShadows(ShadowBatch& b) const {
+  if (b.n == 0) return;
+  bool blocked[16];
+  s_.rayScene().occluded16(b.o, b.d, b.tmax, b.n, blocked);
+  for (int k = 0; k < b.n; ++k)
+    if (!blocked[k]) b.accum += b.value[k];
+  b.n = 0;
+}
+
+// `value` if y (normal ny) is visible from x (normal nx): tested now, or deferred to the batch.
+RGB Gatherer::shadowed(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, const RGB& value,
+                       uint64_t rays[3], ShadowBatch* batch) const {
+  const RayScene& rs = s_.rayScene();
+  Vec3 o, d;
+  double tmax;
+  if (!rs.shadowSegment(x, nx, y, ny, o, d, tmax)) return value;
+  ++rays[1];
+  if (!batch) return rs.occluded(o, d, tmax) ? RGB(0.0) : value;
+  batch->o[batch->n] = o;
+  batch->d[batch->n] = d;
+  batch->tmax[batch->n] = tmax;
+  batch->value[batch->n] = value;
+  if (++batch->n == 16) flushShadows(*batch);
+  return RGB(0.0);
+}
+
 RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
-                           const double* u, uint64_t rays[3], HitCache* cache) const {
+                           const double* u, uint64_t rays[3], HitCache* cache, double weight,
+                           ShadowBatch* batch) const {
   const auto& el = s_.elements();
   const Element& j = el[source];
-  const RayScene& rs = s_.rayScene();
   if (m == Method::D) {
-    if (full) return analyticTerm(x, n, source);
+    if (full) return analyticTerm(x, n, source) * weight;
     m = Method::B;  // D needs a fully visible link; otherwise sample it
   }
   if (m == Method::A) {
@@ -386,9 +420,7 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
     double r = std::sqrt(r2);
     double cx = glm::dot(d, n) / r, cy = -glm::dot(d, j.normal) / r;
     if (cx <= 0 || cy <= 0) return RGB(0.0);
-    ++rays[1];
-    if (!rs.visible(x, n, y, j.normal)) return RGB(0.0);
-    return el[leaf].L * (j.area * cx * cy / r2);
+    return shadowed(x, n, y, j.normal, el[leaf].L * (weight * j.area * cx * cy / r2), rays, batch);
   }
   if (m == Method::C) {
     CosineBoxSampler local;
@@ -414,9 +446,8 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
       double t;
       RGB L = sampleTerm(x, n, source, d, t);
       if (!(t > 0)) return RGB(0.0);
-      ++rays[1];
-      if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
-      return L * (psa >= 0 ? psa : cb.polygonProjectedSolidAngle());
+      return shadowed(x, n, x + t * d, j.normal, L * (weight * (psa >= 0 ? psa : cb.polygonProjectedSolidAngle())),
+                      rays, batch);
     }
     // No acceptance within maxRejection tries: an independent method-B estimate of the same
     // term keeps the estimator unbiased.
@@ -444,13 +475,12 @@ RGB Gatherer::estimateLink(const Vec3& x, const Vec3& n, int source, bool full, 
   double t;
   RGB L = sampleTerm(x, n, source, d, t);
   if (!(t > 0)) return RGB(0.0);
-  ++rays[1];
-  if (!rs.visible(x, n, x + t * d, j.normal)) return RGB(0.0);
-  return L * (sa.solidAngle() * c);
+  return shadowed(x, n, x + t * d, j.normal, L * (weight * sa.solidAngle() * c), rays, batch);
 }
 
 RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
-                               const double u[2], uint64_t rays[3], HitCache* cache) const {
+                               const double u[2], uint64_t rays[3], HitCache* cache,
+                               ShadowBatch* batch) const {
   const auto& el = s_.elements();
   const Element& p = el[leaf];
   const Vec3& n = p.normal;
@@ -474,7 +504,7 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
     case Estimator::NextEvent: {
       // Direct light from L~e: one solid-angle sample per emitter patch (or, with many
       // emitters, of one emitter chosen by power), visibility by a shadow ray.
-      auto light = [&](int e) {
+      auto light = [&](int e, double w) {
         SolidAngleSampler sa(x, el[e].poly);
         if (!sa.valid()) return RGB(0.0);
         const double u1 = rng.uniform(), u2 = rng.uniform();
@@ -483,17 +513,15 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
         if (c <= 0) return RGB(0.0);
         double t = planeDistance(x, d, el[e].poly, el[e].normal);
         if (!(t > 0)) return RGB(0.0);
-        ++rays[1];
-        if (!rs.visible(x, n, x + t * d, el[e].normal)) return RGB(0.0);
-        return el[e].Le * (sa.solidAngle() * c);
+        return shadowed(x, n, x + t * d, el[e].normal, el[e].Le * (w * sa.solidAngle() * c), rays, batch);
       };
       RGB direct(0.0);
       if (emitterTable_) {
         double p = 0;
         int k = emitterTable_->sample(rng.uniform(), &p);
-        if (k >= 0 && p > 0) direct = light(emitters_[k]) * (1.0 / p);
+        if (k >= 0 && p > 0) direct = light(emitters_[k], 1.0 / p);
       } else {
-        for (int e : emitters_) direct += light(e);
+        for (int e : emitters_) direct += light(e, 1.0);
       }
       return direct + hemisphere(true);
     }
@@ -502,7 +530,7 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
       RGB sum(0.0);
       for (const auto& e : tb.entries) {
         if (el[e.source].L.isBlack()) continue;
-        sum += estimateLink(x, n, e.source, e.full, Method::D, rng, nullptr, rays, cache);  // D: analytic if full, else B
+        sum += estimateLink(x, n, e.source, e.full, Method::D, rng, nullptr, rays, cache, 1.0, batch);  // D if full, else B
       }
       return sum;
     }
@@ -533,7 +561,7 @@ RGB Gatherer::sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, i
       }
       if (j < 0 || !(pj > 0)) return RGB(0.0);
       const auto& e = tb.entries[j];
-      return estimateLink(x, n, e.source, e.full, opt_.method, rng, u, rays, cache) * (1.0 / pj);
+      return estimateLink(x, n, e.source, e.full, opt_.method, rng, u, rays, cache, 1.0 / pj, batch);
     }
     default: return RGB(0.0);
   }
@@ -686,13 +714,17 @@ Image Gatherer::render() {
             } else {
               // K gather samples at this hit, on strata order[i]*K .. order[i]*K+K-1, sharing
               // the samplers built for x's links.
+              // Their shadow rays go to Embree 16 at a time, as packets from x.
               resetHitCache(*cache);
+              ShadowBatch batch;
               RGB I(0.0);
               for (int k = 0; k < K; ++k) {
                 const int s = order[i] * K + k;
                 const double u[2] = {dirs[2 * s], dirs[2 * s + 1]};
-                I += sampleIrradiance(x, leaf, rng, s, N * K, u, rays, cache.get());
+                I += sampleIrradiance(x, leaf, rng, s, N * K, u, rays, cache.get(), &batch);
               }
+              flushShadows(batch);
+              I += batch.accum;
               v = el[leaf].Le + el[leaf].rho * I * (1.0 / (M_PI * K));
             }
           }

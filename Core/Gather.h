@@ -102,9 +102,15 @@ public:
   /// `stratum`/`strata` stratify the choices over a pixel's samples (0/1: none).
   /// `cache`, if given, keeps the samplers built for x's links across calls at the same x
   /// (call resetHitCache when x changes).
+  /// `batch`, if given, defers the shadow rays: their contributions are added to
+  /// batch->accum when the batch is flushed (16 at a time, as one Embree packet; call
+  /// flushShadows at the end).
   struct HitCache;
+  struct ShadowBatch;
   RGB sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
-                       const double u[2], uint64_t rays[3], HitCache* cache = nullptr) const;
+                       const double u[2], uint64_t rays[3], HitCache* cache = nullptr,
+                       ShadowBatch* batch = nullptr) const;
+  void flushShadows(ShadowBatch& b) const;
   /// Full estimate of L(x) for one sample (Le + rho/pi * I).
   RGB sampleRadiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
                      const double u[2], uint64_t rays[3]) const;
@@ -125,7 +131,10 @@ private:
   void patchParams(int patch, const Vec3& y, double& a, double& b) const;
   const Table& table(int leaf) const;
   RGB estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
-                   const double* u, uint64_t rays[3], HitCache* cache) const;
+                   const double* u, uint64_t rays[3], HitCache* cache, double weight,
+                   ShadowBatch* batch) const;
+  RGB shadowed(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, const RGB& value,
+               uint64_t rays[3], ShadowBatch* batch) const;
   RGB sampleTerm(const Vec3& x, const Vec3& n, int source, const Vec3& dir, double& t) const;
   RGB analyticTerm(const Vec3& x, const Vec3& n, int source) const;
   RGB gouraud(const Vec3& x, int leaf) const;

@@ -119,17 +119,52 @@ bool RayScene::occluded(const Vec3& o, const Vec3& d, double tmax) const {
   return r.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
 }
 
-bool RayScene::visible(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny) const {
-  Vec3 d = y - x;
-  double dist = glm::length(d);
-  if (!(dist > 2 * offset_)) return true;  // closer than the offset: nothing fits between
-  d /= dist;
-  Vec3 o = spawn(x, nx, d);
-  Vec3 e = spawn(y, ny, -d);
+bool RayScene::shadowSegment(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, Vec3& o,
+                             Vec3& d, double& tmax) const {
+  Vec3 v = y - x;
+  double dist = glm::length(v);
+  if (!(dist > 2 * offset_)) return false;  // closer than the offset: nothing fits between
+  v /= dist;
+  o = spawn(x, nx, v);
+  Vec3 e = spawn(y, ny, -v);
   Vec3 de = e - o;
   double len = glm::length(de);
-  if (!(len > offset_)) return true;
-  return !occluded(o, de / len, len - offset_);
+  if (!(len > offset_)) return false;
+  d = de / len;
+  tmax = len - offset_;
+  return true;
+}
+
+bool RayScene::visible(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny) const {
+  Vec3 o, d;
+  double tmax;
+  if (!shadowSegment(x, nx, y, ny, o, d, tmax)) return true;
+  return !occluded(o, d, tmax);
+}
+
+void RayScene::occluded16(const Vec3* o, const Vec3* d, const double* tmax, int n, bool* blocked) const {
+  alignas(64) RTCRay16 r;
+  alignas(64) int valid[16];
+  for (int k = 0; k < 16; ++k) {
+    const int i = k < n ? k : 0;
+    const Vec3 oc = o[i] - centre_;
+    valid[k] = k < n && tmax[i] > 0 ? -1 : 0;
+    r.org_x[k] = static_cast<float>(oc.x);
+    r.org_y[k] = static_cast<float>(oc.y);
+    r.org_z[k] = static_cast<float>(oc.z);
+    r.dir_x[k] = static_cast<float>(d[i].x);
+    r.dir_y[k] = static_cast<float>(d[i].y);
+    r.dir_z[k] = static_cast<float>(d[i].z);
+    r.tnear[k] = 0.0f;
+    r.tfar[k] = static_cast<float>(tmax[i]);
+    r.mask[k] = 0xFFFFFFFFu;
+    r.time[k] = 0.0f;
+    r.flags[k] = 0;
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcOccluded16(valid, impl_->scene, &ctx, &r);
+  for (int k = 0; k < n; ++k) blocked[k] = valid[k] && r.tfar[k] < 0.0f;
 }
 
 } // namespace rg

@@ -35,6 +35,15 @@ public:
   /// Shadow ray between surface points x (normal nx) and y (normal ny): both ends are moved
   /// off their surfaces by offset() along the normals, towards each other.
   bool visible(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny) const;
+
+  /// The shadow segment visible() tests: origin o, unit direction d and length tmax. Returns
+  /// false when the two points are closer than the offsets (then they count as visible).
+  bool shadowSegment(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, Vec3& o, Vec3& d,
+                     double& tmax) const;
+  /// Up to 16 occlusion queries at once (an Embree ray packet: much faster than 16 single
+  /// queries when the rays share an origin, as the gather samples of one hit point do).
+  /// blocked[i] is set for each i < n.
+  void occluded16(const Vec3* o, const Vec3* d, const double* tmax, int n, bool* blocked) const;
   /// A ray leaving surface point x (normal n) in direction d: its offset origin.
   Vec3 spawn(const Vec3& x, const Vec3& n, const Vec3& d) const {
     return x + (glm::dot(d, n) >= 0 ? offset_ : -offset_) * n;

@@ -18,11 +18,14 @@ target_link_libraries(TestRGRendering PRIVATE RadGather::Filters VTK::RenderingC
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
 vtk_module_autoinit(TARGETS TestRGRendering MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle)
 
-set(rg_render_cmd ${RG_XVFB_RUN} -a $<TARGET_FILE:TestRGRendering> ${rg_data}/cornell_box.obj
+# Each X test runs under its own Xvfb (Testing/run-with-x.sh: xvfb-run -a from its own display
+# number, retried only when the X server itself could not be reached).
+set(rg_with_x ${PROJECT_SOURCE_DIR}/Testing/run-with-x.sh)
+set(rg_render_args $<TARGET_FILE:TestRGRendering> ${rg_data}/cornell_box.obj
   -V ${rg_baselines}/TestRGRendering.png -T ${rg_tmp})
-add_test(NAME Filters.Rendering COMMAND ${rg_render_cmd})
+add_test(NAME Filters.Rendering COMMAND ${rg_with_x} 110 ${rg_render_args})
 # The same picture without its blue channel must fail the comparison (and say so).
-add_test(NAME Filters.RenderingDropBlueFails COMMAND ${rg_render_cmd} --drop-blue)
+add_test(NAME Filters.RenderingDropBlueFails COMMAND ${rg_with_x} 130 ${rg_render_args} --drop-blue)
 set_tests_properties(Filters.RenderingDropBlueFails PROPERTIES
   PASS_REGULAR_EXPRESSION "vtkRegressionTestImage: failed \\(blue dropped\\)")
 set_tests_properties(Filters.Rendering Filters.RenderingDropBlueFails PROPERTIES TIMEOUT 120)
@@ -53,8 +56,16 @@ if(RG_PVPYTHON)
 endif()
 if(RG_PVBATCH)
   add_test(NAME ParaView.pvbatchPlugin
-    COMMAND ${RG_XVFB_RUN} -a ${RG_PVBATCH} ${rg_pytests}/pv_plugin_pipeline.py
+    COMMAND ${rg_with_x} 170 ${RG_PVBATCH} ${rg_pytests}/pv_plugin_pipeline.py
             ${RADGATHER_PLUGIN_FILE} ${rg_data}/cornell_box.obj ${rg_baselines}/cornell_links_64.exr)
   set_tests_properties(ParaView.pvbatchPlugin PROPERTIES ENVIRONMENT "${rg_pyenv}" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "pvbatch pipeline ok")
 endif()
+
+# xvfb-run -a can hand two X servers started at the same moment the same display number:
+# tests that start one never run at the same time.
+foreach(t IN ITEMS Filters.Rendering Filters.RenderingDropBlueFails Python.pyvista ParaView.pvbatchPlugin)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES RESOURCE_LOCK xvfb)
+  endif()
+endforeach()
