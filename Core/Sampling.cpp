@@ -85,7 +85,10 @@ bool inFrontOf(const Vec3& x, const Polygon& p) {
   if (p.n != 3 && p.n != 4) return false;
   Vec3 pn = p.normal();
   if (!(glm::dot(pn, pn) > 0.0)) return false;
-  return glm::dot(x - p.centroid(), pn) > 0.0;
+  // Any point of the (planar) polygon will do; the vertex average needs no square roots.
+  Vec3 c = p.v[0] + p.v[1] + p.v[2];
+  if (p.n == 4) c += p.v[3];
+  return glm::dot(x - c / double(p.n), pn) > 0.0;
 }
 
 } // namespace
@@ -364,7 +367,11 @@ bool SphericalRectangle::isRectangle(const Polygon& q, double relTol) {
 
 SolidAngleSampler::SolidAngleSampler(const Vec3& x, const Polygon& p) {
   if (p.n != 3 && p.n != 4) return;
-  fallbackDir_ = safeNormalize(p.centroid() - x, Vec3(0, 0, 1));
+  {
+    Vec3 c = p.v[0] + p.v[1] + p.v[2];
+    if (p.n == 4) c += p.v[3];
+    fallbackDir_ = safeNormalize(c / double(p.n) - x, Vec3(0, 0, 1));  // only used when invalid
+  }
   if (!inFrontOf(x, p)) return;
   if (p.n == 4 && SphericalRectangle::isRectangle(p)) {
     rect_ = SphericalRectangle(x, p.v[0], p.v[1] - p.v[0], p.v[3] - p.v[0]);
