@@ -211,6 +211,12 @@
         <IntRangeDomain name="range" min="1" max="1024"/>
         <Documentation>Stratified, jittered samples per pixel.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
+                         number_of_elements="1" default_values="1">
+        <IntRangeDomain name="range" min="1" max="256"/>
+        <Documentation>Gather samples per camera sample. They share its ray and look-ups, and
+          their shadow rays are traced as packets: cheaper per sample, less anti-aliasing.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Seed" label="Seed" command="SetSeed" number_of_elements="1"
                          default_values="1">
         <IntRangeDomain name="range" min="0" max="1000000"/>

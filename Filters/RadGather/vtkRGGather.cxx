@@ -161,6 +161,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.width = this->Width;
     go.height = this->Height;
     go.spp = this->Spp;
+    go.hitSamples = this->HitSamples;
     go.seed = static_cast<uint64_t>(this->Seed);
     go.threads = this->Threads;
     go.occludedWeight = this->OccludedWeight;
@@ -205,6 +206,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Method: " << rg::methodName(static_cast<rg::Method>(this->Method)) << "\n"
      << indent << "Colour: " << rg::colourName(static_cast<rg::ColourMode>(this->Colour)) << "\n"
      << indent << "Spp: " << this->Spp << "\n"
+     << indent << "HitSamples: " << this->HitSamples << "\n"
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "Size: " << this->Width << " x " << this->Height << "\n"
      << indent << "Threads: " << this->Threads << "\n"

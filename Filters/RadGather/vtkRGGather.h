@@ -91,6 +91,14 @@ public:
   ///@}
 
   ///@{
+  /// Gather samples per camera sample: they share its ray, point location and sampling table,
+  /// and their shadow rays go to Embree as packets. Samples per pixel = Spp * HitSamples.
+  /// Default 1.
+  vtkSetClampMacro(HitSamples, int, 1, 1 << 16);
+  vtkGetMacro(HitSamples, int);
+  ///@}
+
+  ///@{
   /// Seed of the pixel sample streams. Default 1.
   vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
   vtkGetMacro(Seed, int);
@@ -157,6 +165,7 @@ protected:
   int Method = METHOD_B;
   int Colour = COLOUR_BALANCE;
   int Spp = 16;
+  int HitSamples = 1;
   int Seed = 1;
   int Width = 256;
   int Height = 256;

@@ -185,6 +185,33 @@ def test_image_matches_cli_exactly(cornell, tmp_path):
     assert mine["Samples"].min() == rgutil.SPP
 
 
+def test_hit_samples_match_cli_exactly(cornell, tmp_path):
+    """HitSamples is forwarded: 4 gather samples per camera sample (shadow rays traced as
+    packets) equal the CLI's --hit-samples 4 bit for bit, and Samples counts spp * 4."""
+    if not CLI:
+        pytest.skip("RG_CLI not set")
+    out = tmp_path / "cli4.exr"
+    spp = max(1, rgutil.SPP // 4)
+    subprocess.run([CLI, "render", rgutil.CORNELL, "--size", str(rgutil.SIZE), str(rgutil.SIZE),
+                    "--spp", str(spp), "--hit-samples", "4", "--out", str(out), "--png", "none",
+                    "--quiet"], check=True)
+    cli = rgutil.read_exr(str(out))
+    g = cornell["gather"]
+    old = (g.GetSpp(), g.GetHitSamples())
+    try:
+        g.SetSpp(spp)
+        g.SetHitSamples(4)
+        g.Update()
+        mine = rgutil.image_arrays(g.GetOutput())
+    finally:
+        g.SetSpp(old[0])
+        g.SetHitSamples(old[1])
+        g.Update()
+    for k in ("Radiance", "StdError", "Samples"):
+        np.testing.assert_array_equal(mine[k], cli[k])
+    assert mine["Samples"].min() == spp * 4
+
+
 def test_image_orientation(cornell):
     """VTK row 0 is the bottom: the light (brightest pixels) is in the top rows."""
     L = rgutil.image_arrays(cornell["gather"].GetOutput())["Radiance"].sum(axis=2)
