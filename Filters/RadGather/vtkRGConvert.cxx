@@ -9,6 +9,8 @@
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -518,6 +520,15 @@ void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
 }
 
 // ---- images ------------------------------------------------------------------------------------
+
+void setImageInformation(vtkInformation* info, int width, int height) {
+  const int ext[6] = {0, width - 1, 0, height - 1, 0, 0};
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
+  const double spacing[3] = {1, 1, 1}, origin[3] = {0, 0, 0};
+  info->Set(vtkDataObject::SPACING(), spacing, 3);
+  info->Set(vtkDataObject::ORIGIN(), origin, 3);
+  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 3);
+}
 
 void imageToVtk(const rg::Image& img, vtkImageData* out) {
   const int W = img.width, H = img.height;

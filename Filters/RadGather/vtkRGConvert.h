@@ -16,6 +16,7 @@
 class vtkAlgorithm;
 class vtkFieldData;
 class vtkImageData;
+class vtkInformation;
 class vtkPolyData;
 
 namespace rgvtk {
@@ -67,6 +68,9 @@ void imageToVtk(const rg::Image& img, vtkImageData* out);
 /// vtkImageData (2-D, z extent of 1) -> rg::Image. Radiance (or the active 3-component
 /// scalars) is required; StdError and Samples are optional.
 rg::Image vtkToImage(vtkImageData* in);
+/// RequestInformation of an image source: whole extent width x height, unit spacing, origin 0,
+/// 3-component float active scalars (the Radiance array imageToVtk makes).
+void setImageInformation(vtkInformation* info, int width, int height);
 
 // ---- progress --------------------------------------------------------------------------------
 /// Progress adapter for the Core's callbacks: maps a phase's fraction into [lo, hi] of the

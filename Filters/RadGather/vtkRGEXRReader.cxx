@@ -45,13 +45,8 @@ int vtkRGEXRReader::RequestInformation(vtkInformation*, vtkInformationVector**, 
     vtkErrorMacro(<< e.what());
     return 0;
   }
-  vtkInformation* info = out->GetInformationObject(0);
-  const int ext[6] = { 0, this->Cache->image.width - 1, 0, this->Cache->image.height - 1, 0, 0 };
-  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
-  const double spacing[3] = { 1, 1, 1 }, origin[3] = { 0, 0, 0 };
-  info->Set(vtkDataObject::SPACING(), spacing, 3);
-  info->Set(vtkDataObject::ORIGIN(), origin, 3);
-  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 3);
+  rgvtk::setImageInformation(out->GetInformationObject(0), this->Cache->image.width,
+                               this->Cache->image.height);
   return 1;
 }
 

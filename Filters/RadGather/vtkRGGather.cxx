@@ -96,13 +96,7 @@ int vtkRGGather::FillInputPortInformation(int, vtkInformation* info)
 
 int vtkRGGather::RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out)
 {
-  vtkInformation* info = out->GetInformationObject(0);
-  const int ext[6] = { 0, this->Width - 1, 0, this->Height - 1, 0, 0 };
-  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
-  const double spacing[3] = { 1, 1, 1 }, origin[3] = { 0, 0, 0 };
-  info->Set(vtkDataObject::SPACING(), spacing, 3);
-  info->Set(vtkDataObject::ORIGIN(), origin, 3);
-  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 3);
+  rgvtk::setImageInformation(out->GetInformationObject(0), this->Width, this->Height);
   return 1;
 }
 
