@@ -145,11 +145,9 @@ void RadiositySolver::evaluate(std::vector<Link>& links) {
   stats_.formFactors += links.size();
   const size_t grain = 256;
   const size_t nchunks = (links.size() + grain - 1) / grain;
-  std::atomic<size_t> done{0};
   tbb::parallel_for(size_t(0), nchunks, [&](size_t c) {
     size_t b = c * grain, e = std::min(links.size(), b + grain);
     for (size_t i = b; i < e; ++i) evaluateLink(links[i]);
-    done.fetch_add(e - b, std::memory_order_relaxed);
   });
   for (const Link& l : links) stats_.shadowRays += l.rays;
 }
