@@ -48,6 +48,9 @@ struct RenderArgs {
   std::string estimator = "links", method = "B", colour = "balance";
   int spp = 16;
   int hitSamples = 1;
+  int maxRejection = 16;
+  int neeSumLimit = 8;
+  double occludedWeight = 0.01;
   double exposure = NAN;
 };
 
@@ -96,6 +99,7 @@ void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s) {
   t = Clock::now();
   rg::MeshOptions mo;
   mo.maxEdge = a.patchSize;
+  s.rep.patchSize = a.patchSize;
   s.mesh = rg::meshScene(s.scene, mo);
   s.rep.timeMesh = since(t);
   a.ro.progress = [&](double f, const char* ph) { return progress(f, ph); };
@@ -127,6 +131,9 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   go.colour = rg::parseColour(a.colour);
   go.spp = a.spp;
   go.hitSamples = a.hitSamples;
+  go.maxRejection = a.maxRejection;
+  go.neeSumLimit = a.neeSumLimit;
+  go.occludedWeight = a.occludedWeight;
   go.seed = c.ro.seed;
   go.threads = c.ro.threads;
   if (a.size.size() != 2) throw rg::Error("--size takes W H");
@@ -189,6 +196,9 @@ int runRender(CommonArgs& c, RenderArgs& a) {
                    {"height", go.height},
                    {"spp", go.spp},
                    {"hit_samples", go.hitSamples},
+                   {"max_rejection", go.maxRejection},
+                   {"nee_sum_limit", go.neeSumLimit},
+                   {"occluded_weight", go.occludedWeight},
                    {"seed", go.seed},
                    {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
                    {"rays_per_sample", gs.raysPerSample()},
@@ -254,6 +264,13 @@ int main(int argc, char** argv) {
   render->add_option("--spp", ra.spp, "samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
   render->add_option("--hit-samples", ra.hitSamples, "gather samples per camera sample (share its ray and look-ups)")
       ->check(CLI::Range(1, 1 << 16))->capture_default_str();
+  render->add_option("--max-rejection", ra.maxRejection, "method C: tries before falling back to B")
+      ->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  render->add_option("--nee-sum-limit", ra.neeSumLimit, "nee: sum over emitters up to this many, else pick one by power")
+      ->check(CLI::Range(0, 1 << 30))->capture_default_str();
+  render->add_option("--occluded-weight", ra.occludedWeight,
+                     "links: defensive choice weight of links the solver found occluded (relative to F*L)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   render->add_option("--estimator", ra.estimator, "hemisphere | nee | formfactors | links | flat | gouraud")
       ->capture_default_str();
   render->add_option("--method", ra.method, "links estimator: A area, B solid angle, C cosine box, D analytic")

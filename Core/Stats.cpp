@@ -87,7 +87,9 @@ std::string statsJson(const SolveReport& r) {
   if (r.options) {
     const RadiosityOptions& o = *r.options;
     j["options"] = {{"eps", o.eps},
-                    {"oracle", o.oracle == RadiosityOptions::Oracle::BFA ? "bfa" : "spread"},           {"min_area_rel", o.minAreaRel},
+                    {"patch_size", r.patchSize},
+                    {"oracle", o.oracle == RadiosityOptions::Oracle::BFA ? "bfa" : "spread"},
+                    {"min_area_rel", o.minAreaRel},
                     {"vis_rays", o.visRays},  {"quad_order", o.quadOrder},
                     {"tolerance", o.tolerance}, {"max_iterations", o.maxIterations},
                     {"seed", o.seed}};

@@ -13,6 +13,7 @@ struct SolveReport {
   const RadiosityStats* radiosity = nullptr;
   const RadiosityOptions* options = nullptr;
   double timeLoad = 0, timeMesh = 0, timeWrite = 0;
+  double patchSize = 0;  ///< the mesher's longest patch edge (0: input polygons kept)
   int threads = 0;
   std::string elementsFile, linksFile, statsFile;
 };
