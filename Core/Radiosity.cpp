@@ -153,27 +153,34 @@ void RadiositySolver::evaluate(std::vector<Link>& links) {
 }
 
 void RadiositySolver::buildInitialLinks() {
+  // Every ordered pair of mutually facing patches, evaluated in blocks of receivers: the peak
+  // memory is one block's candidates, and progress (and abort) is reported between blocks
+  // from the calling thread. The order, hence the result, does not depend on the block size.
   const int n = static_cast<int>(mesh_.patches.size());
-  std::vector<Link> cand;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i == j) continue;
-      const Element& a = elements_[i];
-      const Element& b = elements_[j];
-      if (!mayFaceEachOther(a.poly, a.normal, b.poly, b.normal)) continue;
-      Link l;
-      l.receiver = i;
-      l.source = j;
-      l.cls = VisClass::Partial;
-      cand.push_back(l);
-    }
-    if (!report(0.5 * double(i + 1) / n, "initial links")) throw Error("radiosity: aborted");
-  }
-  evaluate(cand);
   links_.clear();
-  for (auto& l : cand) {
-    if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
-    links_.push_back(l);
+  std::vector<Link> cand;
+  const size_t blockPairs = 1 << 16;
+  int i = 0;
+  while (i < n) {
+    cand.clear();
+    for (; i < n && cand.size() < blockPairs; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (i == j) continue;
+        const Element& a = elements_[i];
+        const Element& b = elements_[j];
+        if (!mayFaceEachOther(a.poly, a.normal, b.poly, b.normal)) continue;
+        Link l;
+        l.receiver = i;
+        l.source = j;
+        l.cls = VisClass::Partial;
+        cand.push_back(l);
+      }
+    evaluate(cand);
+    for (auto& l : cand) {
+      if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
+      links_.push_back(l);
+    }
+    if (!report(0.5 * double(i) / n, "initial links")) throw Error("radiosity: aborted");
   }
 }
 
