@@ -222,6 +222,13 @@ TEST(Gather, BadOptionsAreErrors) {
   o = opts(Estimator::LinkImportance);
   o.width = 0;
   EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts(Estimator::LinkImportance);
+  o.spp = 1 << 20;
+  o.hitSamples = 1 << 10;  // 2^30 samples per pixel: refused, not overflowed
+  EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts(Estimator::LinkImportance);
+  o.hitSamples = 0;
+  EXPECT_THROW(Gatherer(s, o), Error);
   EXPECT_THROW(parseEstimator("nope"), Error);
   EXPECT_THROW(parseMethod("E"), Error);
   EXPECT_EQ(parseMethod("c"), Method::C);
