@@ -63,6 +63,7 @@ ColourMode parseColour(const std::string& s0) {
 // ---------------------------------------------------------------------------------------------
 PinholeCamera::PinholeCamera(const Camera& c, int w, int h) : width(w), height(h) {
   if (w < 1 || h < 1 || w > 65536 || h > 65536) throw Error("image size must be in 1..65536");
+  if (int64_t(w) * h > (int64_t(1) << 27)) throw Error("image larger than 2^27 pixels (3.5 GiB of channels)");
   if (!(c.fovyDeg > 0 && c.fovyDeg < 180)) throw Error("camera field of view must be in (0,180) degrees");
   eye = c.eye;
   Vec3 f = c.target - c.eye;
