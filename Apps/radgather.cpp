@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -90,12 +91,14 @@ struct Solved {
   rg::SolveReport rep;
 };
 
-void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s) {
+void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s,
+                  const std::function<void(const rg::Scene&)>& afterLoad = {}) {
   s.rep.scene = a.scene;
   s.rep.threads = a.ro.threads > 0 ? a.ro.threads : tbb::info::default_concurrency();
   auto t = Clock::now();
   s.scene = rg::loadObj(a.scene);
   s.rep.timeLoad = since(t);
+  if (afterLoad) afterLoad(s.scene);  // e.g. check the render options before solving
   t = Clock::now();
   rg::MeshOptions mo;
   mo.maxEdge = a.patchSize;
@@ -141,20 +144,22 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   go.height = a.size[1];
   ProgressLine progress(!c.quiet);
   Solved s;
-  loadAndSolve(c, progress, s);
-  if (!a.camera.empty()) {
-    if (a.camera.size() != 10) throw rg::Error("--camera takes 10 numbers: eye(3) target(3) up(3) fovy");
-    for (double v : a.camera)
-      if (!std::isfinite(v)) throw rg::Error("--camera: numbers must be finite");
-    go.camera.eye = rg::Vec3(a.camera[0], a.camera[1], a.camera[2]);
-    go.camera.target = rg::Vec3(a.camera[3], a.camera[4], a.camera[5]);
-    go.camera.up = rg::Vec3(a.camera[6], a.camera[7], a.camera[8]);
-    go.camera.fovyDeg = a.camera[9];
-  } else if (s.scene.camera) {
-    go.camera = *s.scene.camera;
-  } else {
-    throw rg::Error("the scene has no camera: give --camera");
-  }
+  loadAndSolve(c, progress, s, [&](const rg::Scene& scene) {
+    if (!a.camera.empty()) {
+      if (a.camera.size() != 10) throw rg::Error("--camera takes 10 numbers: eye(3) target(3) up(3) fovy");
+      for (double v : a.camera)
+        if (!std::isfinite(v)) throw rg::Error("--camera: numbers must be finite");
+      go.camera.eye = rg::Vec3(a.camera[0], a.camera[1], a.camera[2]);
+      go.camera.target = rg::Vec3(a.camera[3], a.camera[4], a.camera[5]);
+      go.camera.up = rg::Vec3(a.camera[6], a.camera[7], a.camera[8]);
+      go.camera.fovyDeg = a.camera[9];
+    } else if (scene.camera) {
+      go.camera = *scene.camera;
+    } else {
+      throw rg::Error("the scene has no camera: give --camera");
+    }
+    rg::Gatherer::validate(go);
+  });
   go.progress = [&](double f) { return progress(f, "gather"); };
   rg::Gatherer g(*s.solver, go);
   rg::Image img = g.render();

@@ -113,16 +113,20 @@ struct Gatherer::Table {
   }
 };
 
-Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
-  if (opt_.spp < 1 || opt_.spp > 1 << 20) throw Error("samples per pixel must be in 1..1048576");
-  if (opt_.tile < 1) throw Error("tile size must be >= 1");
-  if (opt_.hitSamples < 1 || opt_.hitSamples > 1 << 16) throw Error("gather samples per hit must be in 1..65536");
-  if (int64_t(opt_.spp) * opt_.hitSamples > (int64_t(1) << 24))
+void Gatherer::validate(const GatherOptions& o) {
+  if (o.spp < 1 || o.spp > 1 << 20) throw Error("samples per pixel must be in 1..1048576");
+  if (o.tile < 1) throw Error("tile size must be >= 1");
+  if (o.hitSamples < 1 || o.hitSamples > 1 << 16) throw Error("gather samples per hit must be in 1..65536");
+  if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))
     throw Error("samples per pixel times gather samples per hit must be at most 16777216");
-  if (opt_.maxRejection < 1) throw Error("method C needs at least one try");
-  if (!(opt_.occludedWeight >= 0)) throw Error("occluded weight must be >= 0");
-  PinholeCamera check(opt_.camera, opt_.width, opt_.height);
+  if (o.maxRejection < 1) throw Error("method C needs at least one try");
+  if (!(o.occludedWeight >= 0)) throw Error("occluded weight must be >= 0");
+  PinholeCamera check(o.camera, o.width, o.height);
   (void)check;
+}
+
+Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
+  validate(opt_);
   const auto& el = s_.elements();
   std::vector<double> power;
   for (int p = 0; p < s_.stats().patches; ++p)

@@ -91,6 +91,9 @@ class Gatherer {
 public:
   Gatherer(const RadiositySolver& solver, GatherOptions opt);
   ~Gatherer();
+  /// The checks the constructor makes on the options alone (sizes, samples, camera), so a
+  /// caller can refuse bad options before solving. Throws rg::Error.
+  static void validate(const GatherOptions& opt);
 
   /// Render the image (TBB-parallel over tiles; identical for any thread count).
   Image render();
