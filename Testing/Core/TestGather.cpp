@@ -331,3 +331,34 @@ TEST(Gather, RadiosityDisplayFlatAndGouraud) {
   EXPECT_GT(pairs, 100);
   EXPECT_EQ(differ, 0);
 }
+
+// The gather is scale- and position-free: the furnace box at 1e-3 and 1e4 scene units, moved
+// far from the origin, images to Le/(1-rho) with 2.3 (exact: 1e-6 relative) and with 2.4 B
+// within 5 standard errors per pixel value (no self-shadowing from offsets at any scale).
+TEST(Gather, FurnaceAtAnyScaleAndPosition) {
+  const double rho = 0.5, Le = 1.5, expect = Le / (1 - rho);
+  for (double scale : {1e-3, 1e4}) {
+    const Vec3 o(3e3 * scale, -2e3 * scale, 1e3 * scale);
+    PatchMesh mesh = meshScene(uniformBox(rho, Le, scale, o));
+    RadiosityOptions ro;
+    ro.eps = 1e30;
+    ro.tolerance = 1e-14;
+    ro.maxIterations = 1000;
+    RadiositySolver s(mesh, ro);
+    s.solve();
+    for (Estimator e : {Estimator::FormFactors, Estimator::LinkImportance}) {
+      GatherOptions g = opts(e, Method::B);
+      g.camera.eye = o + scale * Vec3(0.5, 0.5, 0.05);
+      g.camera.target = o + scale * Vec3(0.5, 0.5, 1.0);
+      g.width = 12;
+      g.height = 8;
+      g.spp = e == Estimator::FormFactors ? 1 : 64;
+      Gatherer gg(s, g);
+      Image img = gg.render();
+      for (size_t i = 0; i < img.rgb.size(); ++i) {
+        const double tol = e == Estimator::FormFactors ? 1e-6 * expect : 5 * img.stdErr[i] + 1e-6;
+        ASSERT_NEAR(img.rgb[i], expect, tol) << estimatorName(e) << " scale " << scale << " value " << i;
+      }
+    }
+  }
+}
