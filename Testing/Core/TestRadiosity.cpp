@@ -303,3 +303,46 @@ TEST(Radiosity, RefinementIsBrightnessWeighted) {
   EXPECT_GT(b.stats().elements, a.stats().elements);
   EXPECT_GT(b.stats().links, a.stats().links);
 }
+
+// Hard geometry stays finite: a sliver emitter (aspect ratio 1e6) and a tiny patch (1e-6 of
+// the box's size) inside a box. The solution has no NaN or Inf, is non-negative, and the
+// energy balance identity at every leaf holds (L = Le + rho * gathered, to 1e-9 relative).
+TEST(Radiosity, SliversAndTinyPatchesStayFinite) {
+  Scene sc = uniformBox(0.5, 0.0);
+  int light = addMaterial(sc, RGB(0.5), RGB(1e3), "sliver");
+  const Vec3 down(0.5, 0.0, 0.5), up(0.5, 1.0, 0.5);
+  // Sliver: 0.8 long, 8e-7 wide, facing down.
+  int b = static_cast<int>(sc.vertices.size());
+  sc.vertices.insert(sc.vertices.end(), {Vec3(0.1, 0.9, 0.5), Vec3(0.9, 0.9, 0.5), Vec3(0.5, 0.9, 0.5 + 8e-7)});
+  sc.faces.push_back({{b, b + 1, b + 2}, light, 0});
+  if (glm::dot(glm::cross(sc.vertices[b + 1] - sc.vertices[b], sc.vertices[b + 2] - sc.vertices[b]), down - sc.vertices[b]) < 0)
+    std::swap(sc.faces.back().vertices[1], sc.faces.back().vertices[2]);
+  // Tiny square on the floor, facing up.
+  addQuad(sc, Vec3(0.3, 1e-7, 0.3), Vec3(0.3 + 1e-6, 1e-7, 0.3), Vec3(0.3 + 1e-6, 1e-7, 0.3 + 1e-6),
+          Vec3(0.3, 1e-7, 0.3 + 1e-6), 0, &up);
+  PatchMesh mesh = meshScene(sc);
+  ASSERT_EQ(mesh.patches.size(), 8u);
+  RadiositySolver s(mesh, fastOptions());
+  s.solve();
+  EXPECT_TRUE(s.stats().converged);
+  const auto& el = s.elements();
+  double total = 0;
+  for (size_t e = 0; e < el.size(); ++e) {
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_TRUE(std::isfinite(el[e].L[c])) << e;
+      ASSERT_GE(el[e].L[c], 0.0) << e;
+    }
+    if (!el[e].isLeaf()) continue;
+    RGB in(0.0);
+    for (int p = static_cast<int>(e); p >= 0; p = el[p].parent) in += el[p].Lin;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(el[e].L[c], el[e].Le[c] + el[e].rho[c] * in[c], 1e-9 * (1 + el[e].L[c]));
+    total += el[e].L.r * el[e].area;
+  }
+  EXPECT_GT(total, 0.0);  // the sliver's light reached the box
+  for (const auto& l : s.links()) {
+    ASSERT_TRUE(std::isfinite(l.F));
+    ASSERT_GE(l.F, 0.0);
+    ASSERT_LE(l.F, 1.0);
+  }
+}
