@@ -52,6 +52,16 @@ Scene occludedScene() {
   return sc;
 }
 
+// Patch-level links only (no refinement), iterated to a relative change of 1e-14: in a closed
+// furnace box this radiosity solution is exact (see the radiosity furnace tests).
+RadiosityOptions patchLevelFurnaceOptions() {
+  RadiosityOptions ro;
+  ro.eps = 1e30;
+  ro.tolerance = 1e-14;
+  ro.maxIterations = 1000;
+  return ro;
+}
+
 GatherOptions opts(Estimator e, Method m = Method::B, ColourMode c = ColourMode::Balance) {
   GatherOptions o;
   o.estimator = e;
@@ -123,11 +133,7 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   mo.maxEdge = 0.125;
   PatchMesh mesh = meshScene(uniformBox(rho, Le), mo);
   ASSERT_EQ(mesh.patches.size(), 384u);
-  RadiosityOptions ro;
-  ro.eps = 1e30;
-  ro.tolerance = 1e-14;
-  ro.maxIterations = 1000;
-  RadiositySolver s(mesh, ro);
+  RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
   for (const auto& el : s.elements()) ASSERT_NEAR(el.L.r, expect, 1e-10 * expect);
   auto render = [&](Estimator e, Method m, int spp) {
@@ -284,10 +290,7 @@ TEST(Gather, RadiosityDisplayFlatAndGouraud) {
   const double rho = 0.5, Le = 1.5, expect = Le / (1 - rho);
   {
     PatchMesh mesh = meshScene(uniformBox(rho, Le));
-    RadiosityOptions ro;
-    ro.eps = 1e30;
-    ro.tolerance = 1e-14;
-    RadiositySolver s(mesh, ro);
+    RadiositySolver s(mesh, patchLevelFurnaceOptions());
     s.solve();
     for (Estimator e : {Estimator::RadiosityFlat, Estimator::RadiosityGouraud}) {
       GatherOptions o = opts(e);
@@ -340,11 +343,7 @@ TEST(Gather, FurnaceAtAnyScaleAndPosition) {
   for (double scale : {1e-3, 1e4}) {
     const Vec3 o(3e3 * scale, -2e3 * scale, 1e3 * scale);
     PatchMesh mesh = meshScene(uniformBox(rho, Le, scale, o));
-    RadiosityOptions ro;
-    ro.eps = 1e30;
-    ro.tolerance = 1e-14;
-    ro.maxIterations = 1000;
-    RadiositySolver s(mesh, ro);
+    RadiositySolver s(mesh, patchLevelFurnaceOptions());
     s.solve();
     for (Estimator e : {Estimator::FormFactors, Estimator::LinkImportance}) {
       GatherOptions g = opts(e, Method::B);
