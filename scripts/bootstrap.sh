@@ -30,12 +30,21 @@ if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""
   if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
   export DEBIAN_FRONTEND=noninteractive
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/tmp/radgather-apt.log 2>&1 || {
+  ok=0
+  for attempt in 1 2 3; do  # a mirror's passing hiccup should not fail a build
+    if $SUDO apt-get update -qq >/tmp/radgather-apt.log 2>&1 &&
+       $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >>/tmp/radgather-apt.log 2>&1; then
+      ok=1
+      break
+    fi
+    echo "[bootstrap] apt-get failed (attempt $attempt of 3)" >&2
+    sleep $((attempt * 5))
+  done
+  if [ "$ok" != 1 ]; then
     echo "[bootstrap] apt-get install failed; last lines of /tmp/radgather-apt.log:" >&2
     tail -n 30 /tmp/radgather-apt.log >&2
     exit 1
-  }
+  fi
 else
   echo "[bootstrap] all Debian packages present"
 fi
