@@ -107,18 +107,19 @@ Run render(const RadiositySolver& s, const Scene& sc, Estimator e, Method m, Col
   return r;
 }
 
-// RMSE of a against the reference, with the reference's own variance (mean se^2) removed.
-double rmse(const Image& a, const Image& ref, double* raw) {
-  double mse = 0, vref = 0;
+// RMSE of a against the reference, with the reference's own variance removed. That variance
+// is measured from two independent reference renders (refVar = mean (r1 - r2)^2 / 4 for their
+// average), not from the per-pixel standard errors: with stratified samples those overestimate
+// the true error badly at edges (stratified jitter converges faster than 1/N there).
+double rmse(const Image& a, const Image& ref, double refVar, double* raw) {
+  double mse = 0;
   for (size_t i = 0; i < a.rgb.size(); ++i) {
     double d = double(a.rgb[i]) - ref.rgb[i];
     mse += d * d;
-    vref += double(ref.stdErr[i]) * ref.stdErr[i];
   }
   mse /= a.rgb.size();
-  vref /= a.rgb.size();
   if (raw) *raw = std::sqrt(mse);
-  return std::sqrt(std::max(0.0, mse - vref));
+  return std::sqrt(std::max(0.0, mse - refVar));
 }
 } // namespace
 
@@ -179,11 +180,19 @@ int main(int argc, char** argv) {
     std::printf("\n2. RMSE at equal rays per pixel (%d rays incl. camera rays), %dx%d, reference: links B %d spp\n",
                 budget, size, size, refSpp);
     auto tr = Clock::now();
-    Run ref = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, refSpp, size, 0, 12345);
-    double refSe = 0;
-    for (float v : ref.img.stdErr) refSe += v;
-    refSe /= ref.img.stdErr.size();
-    std::printf("   reference: %.1f s, mean per-pixel std error %.4g\n", since(tr), refSe);
+    // Two independent halves of the reference: their average is the reference, their
+    // difference measures its variance.
+    Run ref = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, std::max(1, refSpp / 2), size, 0, 12345);
+    Run ref2 = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, std::max(1, refSpp / 2), size, 0, 54321);
+    double refVar = 0;
+    for (size_t i = 0; i < ref.img.rgb.size(); ++i) {
+      double d = double(ref.img.rgb[i]) - ref2.img.rgb[i];
+      refVar += 0.25 * d * d;
+      ref.img.rgb[i] = 0.5f * (ref.img.rgb[i] + ref2.img.rgb[i]);
+    }
+    refVar /= ref.img.rgb.size();
+    std::printf("   reference: %.1f s, its own RMS error %.4g (from two independent halves)\n", since(tr),
+                std::sqrt(refVar));
     const double ev = autoExposure(ref.img);
     auto save = [&](const Image& img, std::string name) {
       if (imageDir.empty()) return;
@@ -193,7 +202,7 @@ int main(int argc, char** argv) {
       writePng(imageDir + "/" + name + ".png", img, ev);
     };
     save(ref.img, "reference");
-    J["reference"] = {{"spp", refSpp}, {"mean_std_error", refSe}, {"size", size}};
+    J["reference"] = {{"spp", refSpp}, {"rms_error", std::sqrt(refVar)}, {"size", size}};
     struct Cfg { Estimator e; Method m; ColourMode c; };
     const Cfg cfgs[] = {
         {Estimator::Hemisphere, Method::B, ColourMode::Sum},        {Estimator::NextEvent, Method::B, ColourMode::Sum},
@@ -210,7 +219,7 @@ int main(int argc, char** argv) {
       int spp = std::max(1, int(std::lround(budget / rps)));
       Run r = render(s, sc, c.e, c.m, c.c, spp, size, 0, 99);
       double raw;
-      double e = rmse(r.img, ref.img, &raw);
+      double e = rmse(r.img, ref.img, refVar, &raw);
       std::string name = std::string(estimatorName(c.e));
       if (c.e == Estimator::LinkImportance) name += std::string(" ") + methodName(c.m) + " " + colourName(c.c);
       std::printf("%-26s %8.2f %6d %10.1f %10.4g %10.4g %9.3f\n", name.c_str(), r.st.raysPerSample(), spp,
