@@ -159,3 +159,20 @@ TEST(Cli, RenderBadOptionsFailCleanly) {
     EXPECT_LT(p.code, 128) << a;
   }
 }
+
+// End to end, solve + gather: the same seed gives byte-identical EXR files with 1 and 2
+// threads (each link and each pixel has its own random stream), and another seed does not.
+TEST(Cli, RenderIsDeterministicAcrossThreads) {
+  auto render = [&](int threads, int seed) {
+    std::string exr = rgtest::tempPath("det_" + std::to_string(threads) + "_" + std::to_string(seed) + ".exr");
+    CliRun r = run("render " RG_DATA_DIR "/cornell_box.obj --quiet --size 24 16 --spp 4 --hit-samples 2 --png none"
+                   " --threads " + std::to_string(threads) + " --seed " + std::to_string(seed) + " --out " + exr);
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream f(exr, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  };
+  const std::string a = render(1, 5), b = render(2, 5), c = render(2, 6);
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
