@@ -3,6 +3,7 @@
 // autoExposure and compare().
 #include "Image.h"
 #include "Error.h"
+#include "TestScenes.h"
 
 #include <gtest/gtest.h>
 
@@ -35,29 +36,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A fresh directory under the system temp dir, removed at the end of the test.
-class ImageTempDir {
-public:
-  ImageTempDir() {
-    std::random_device rd;
-    const auto t = std::chrono::steady_clock::now().time_since_epoch().count();
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::ostringstream name;
-    name << "radgather-image-" << (info ? info->name() : "x") << "-" << t << "-" << rd();
-    path_ = fs::temp_directory_path() / name.str();
-    fs::create_directories(path_);
-  }
-  ~ImageTempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ImageTempDir(const ImageTempDir&) = delete;
-  ImageTempDir& operator=(const ImageTempDir&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-  fs::path path_;
+struct ImageTempDir : rgtest::ScopedTempDir {
+  ImageTempDir() : ScopedTempDir("radgather-image") {}
 };
 
 std::uint32_t bits(float f) {

@@ -2,6 +2,7 @@
 // RadGather relies on, and one test per class of bad input (each checking the message).
 #include "Scene.h"
 #include "Error.h"
+#include "TestScenes.h"
 
 #include <gtest/gtest.h>
 
@@ -25,39 +26,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A fresh directory under the system temp dir, removed at the end of the test.
-class TempDir {
-public:
-  TempDir() {
-    std::random_device rd;
-    const auto t = std::chrono::steady_clock::now().time_since_epoch().count();
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::ostringstream name;
-    name << "radgather-sceneio-" << (info ? info->name() : "x") << "-" << t << "-" << rd();
-    path_ = fs::temp_directory_path() / name.str();
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string path() const { return path_.string(); }
-
-  /// Writes `text` to `name` in this directory and returns the full path.
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream out(p, std::ios::binary);
-    out << text;
-    out.close();
-    EXPECT_TRUE(out.good()) << "cannot write " << p;
-    return p.string();
-  }
-
-private:
-  fs::path path_;
+struct TempDir : rgtest::ScopedTempDir {
+  TempDir() : ScopedTempDir("radgather-sceneio") {}
 };
 
 /// Message of the rg::Error that loadObj(path) throws ("" and a test failure if none).

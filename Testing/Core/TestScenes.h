@@ -1,7 +1,12 @@
 #pragma once
 // Small scenes built in memory for the tests.
 #include "Scene.h"
+#include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <gtest/gtest.h>
 #include <utility>
 #include <filesystem>
 #include <string>
@@ -49,5 +54,41 @@ inline std::string tempPath(const std::string& name) {
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
+
+/// A fresh directory under the system temp dir (named after the running test), removed at
+/// the end of its scope.
+class ScopedTempDir {
+public:
+  explicit ScopedTempDir(const std::string& prefix = "radgather") {
+    std::random_device rd;
+    const auto t = std::chrono::steady_clock::now().time_since_epoch().count();
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::ostringstream name;
+    name << prefix << "-" << (info ? info->name() : "x") << "-" << t << "-" << rd();
+    path_ = std::filesystem::temp_directory_path() / name.str();
+    std::filesystem::create_directories(path_);
+  }
+  ~ScopedTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScopedTempDir(const ScopedTempDir&) = delete;
+  ScopedTempDir& operator=(const ScopedTempDir&) = delete;
+
+  std::string path() const { return path_.string(); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  /// Writes `text` to `name` in this directory and returns the full path.
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = path_ / name;
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+    out.close();
+    EXPECT_TRUE(out.good()) << "cannot write " << p;
+    return p.string();
+  }
+
+private:
+  std::filesystem::path path_;
+};
 
 } // namespace rgtest
