@@ -7,6 +7,7 @@
 #include "Meshing.h"
 #include "Radiosity.h"
 #include "Scene.h"
+#include "SceneExport.h"
 #include "Stats.h"
 #include "VtpWriter.h"
 
@@ -220,6 +221,18 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   return 0;
 }
 
+// The meshed patches and materials for an independent renderer (the study's ground truth).
+int runExport(const std::string& scenePath, double patchSize, const std::string& dir) {
+  rg::Scene scene = rg::loadObj(scenePath);
+  rg::MeshOptions mo;
+  mo.maxEdge = patchSize;
+  rg::PatchMesh mesh = rg::meshScene(scene, mo);
+  rg::exportScene(dir, mesh, scene.camera);
+  std::printf("exported %zu patches in %zu materials to %s\n", mesh.patches.size(), mesh.materials.size(),
+              dir.c_str());
+  return 0;
+}
+
 void addCommon(CLI::App* c, CommonArgs& a) {
   c->add_option("scene", a.scene, "OBJ scene (Kd = reflectance, Ke = emitted radiance)")->required();
   c->add_option("--eps", a.ro.eps, "refinement threshold, relative to the emitted power")
@@ -282,10 +295,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("--colour", ra.colour, "links estimator: sum | balance")->capture_default_str();
 
+  std::string exportScenePath, exportDir;
+  double exportPatchSize = 0;
+  auto* exp = app.add_subcommand("export", "Write the meshed patches (one PLY per material) and scene.json for another renderer");
+  exp->add_option("scene", exportScenePath, "OBJ scene")->required();
+  exp->add_option("--dir", exportDir, "output directory")->required();
+  exp->add_option("--patch-size", exportPatchSize, "longest patch edge in scene units (0: as input)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*solve) return runSolve(common, sa);
     if (*render) return runRender(common, ra);
+    if (*exp) return runExport(exportScenePath, exportPatchSize, exportDir);
   } catch (const rg::Error& e) {
     std::fprintf(stderr, "\nradgather: error: %s\n", e.what());
     return 1;

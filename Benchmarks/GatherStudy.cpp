@@ -1,13 +1,13 @@
-// radgather-study: what accuracy costs in time, measured in one run on one machine.
+// radgather-study: the cost of the gather's machinery, measured in one run on one machine (the
+// accuracy-cost study, scripts/study.sh, calls it and puts its numbers in its report; accuracy
+// itself is measured there, against Mitsuba 3, never against our own estimators).
 //  1. Ray rate: shadow rays per second achieved inside the gather, against a raw Embree
 //     rtcOccluded1 loop over the same scene (random point pairs on its patches), 1 and 2 threads.
-//  2. Noise at equal rays per pixel: RMSE against a high-spp reference (method B, as in the
-//     paper), for the hemisphere (2.1), next-event (2.2) and link importance (2.4, A-D, both
-//     colour modes) estimators; the reference's own variance is subtracted.
+//  2. Cost per call, on one thread, of each unit a gather sample is made of: choosing a link
+//     from an alias table, the samplers of methods A, B (spherical triangle and rectangle) and
+//     C, Lambert's formula (method D), and one raw rtcOccluded1.
 //  3. Thread scaling of the gather.
-// Usage: radgather-study [SCENE] [--size N] [--budget RAYS] [--ref-spp N] [--json FILE] [--images DIR]
-//  --images DIR writes the reference and each equal-ray image as EXR + PNG (one exposure for all),
-//  the comparison of the paper's Figs. 1-4.
+// Usage: radgather-study [SCENE] [--quick] [--json FILE]
 #include "Error.h"
 #include "Gather.h"
 #include "Image.h"
@@ -107,38 +107,93 @@ Run render(const RadiositySolver& s, const Scene& sc, Estimator e, Method m, Col
   return r;
 }
 
-// RMSE of a against the reference, with the reference's own variance removed. That variance
-// is measured from two independent reference renders (refVar = mean (r1 - r2)^2 / 4 for their
-// average), not from the per-pixel standard errors: with stratified samples those overestimate
-// the true error badly at edges (stratified jitter converges faster than 1/N there).
-double rmse(const Image& a, const Image& ref, double refVar, double* raw) {
-  double mse = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) {
-    double d = double(a.rgb[i]) - ref.rgb[i];
-    mse += d * d;
+// Nanoseconds per call, on one thread, of each unit of a gather sample, over `calls` calls with
+// inputs drawn beforehand (points in front of random patches of the scene, as the gather sees
+// them). The results are summed into a sink so that nothing is optimised away.
+nlohmann::json perCallCosts(const RadiositySolver& s, size_t calls) {
+  const auto& el = s.elements();
+  const int P = s.stats().patches;
+  Rng rng(3, 3);
+  struct Pair { Vec3 x, n; int j; };
+  std::vector<Pair> pairs;
+  while (pairs.size() < 4096) {
+    const Element& a = el[rng.next() % P];
+    const int j = int(rng.next() % P);
+    const Element& b = el[j];
+    if (&a == &b) continue;
+    Vec3 x = a.poly.sampleUniform(rng.uniform(), rng.uniform());
+    if (glm::dot(b.poly.centroid() - x, a.normal) <= 0 || glm::dot(x - b.poly.centroid(), b.normal) <= 0) continue;
+    pairs.push_back({x, a.normal, j});
   }
-  mse /= a.rgb.size();
-  if (raw) *raw = std::sqrt(mse);
-  return std::sqrt(std::max(0.0, mse - refVar));
+  std::vector<double> w(256);
+  for (double& v : w) v = rng.uniform() * rng.uniform();
+  AliasTable table(w);
+  const RayScene& rs = s.rayScene();
+  RTCScene scene = static_cast<RTCScene>(rs.embreeScene());
+  double sink = 0;
+  nlohmann::json J;
+  auto time = [&](const char* name, auto&& f) {
+    auto t0 = Clock::now();
+    for (size_t i = 0; i < calls; ++i) sink += f(pairs[i & 4095], (double(i & 1023) + 0.5) / 1024.0,
+                                                 double((i * 2654435761u) & 1023) / 1024.0);
+    J[name] = since(t0) / double(calls) * 1e9;
+  };
+  time("choose a link (alias table, 256 entries)", [&](const Pair&, double u, double) {
+    return double(table.sample(u));
+  });
+  time("A: uniform area point", [&](const Pair& p, double u, double v) {
+    return el[p.j].poly.sampleUniform(u, v).x;
+  });
+  time("B: solid-angle sampler, build + sample", [&](const Pair& p, double u, double v) {
+    SolidAngleSampler b(p.x, el[p.j].poly);
+    return b.sample(u, v).x + b.solidAngle();
+  });
+  time("B: spherical triangle, build + sample", [&](const Pair& p, double u, double v) {
+    const Polygon& q = el[p.j].poly;
+    SphericalTriangle t(p.x, q.v[0], q.v[1], q.v[2]);
+    return t.sample(u, v).x;
+  });
+  time("C: cosine (theta,phi) box, build + sample + hit test", [&](const Pair& p, double u, double v) {
+    CosineBoxSampler c(p.x, p.n, el[p.j].poly);
+    Vec3 d = c.sample(u, v);
+    return d.x + (c.hitsPolygon(d) ? 1.0 : 0.0);
+  });
+  time("D: Lambert's formula (projected solid angle)", [&](const Pair& p, double, double) {
+    return projectedSolidAngle(p.x, p.n, el[p.j].poly);
+  });
+  time("one raw rtcOccluded1 (x to the source's centroid)", [&](const Pair& p, double, double) {
+    Vec3 o = p.x + rs.offset() * p.n - rs.centre();
+    Vec3 d = el[p.j].poly.centroid() - rs.centre() - o;
+    const double len = glm::length(d);
+    d /= len;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay ray;
+    ray.org_x = float(o.x); ray.org_y = float(o.y); ray.org_z = float(o.z);
+    ray.dir_x = float(d.x); ray.dir_y = float(d.y); ray.dir_z = float(d.z);
+    ray.tnear = 0; ray.tfar = float(std::max(0.0, len - rs.offset())); ray.mask = ~0u; ray.time = 0; ray.flags = 0;
+    rtcOccluded1(scene, &ctx, &ray);
+    return double(ray.tfar < 0);
+  });
+  J["_sink"] = sink;  // keeps the loops alive
+  J.erase("_sink");
+  return J;
 }
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string scenePath = RG_DATA_DIR "/cornell_box.obj", jsonPath, imageDir;
-  int size = 64, budget = 32, refSpp = 1024;
+  std::string scenePath = RG_DATA_DIR "/cornell_box.obj", jsonPath;
+  bool quick = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", a.c_str()); std::exit(2); }
       return argv[++i];
     };
-    if (a == "--size") size = std::stoi(next());
-    else if (a == "--budget") budget = std::stoi(next());
-    else if (a == "--ref-spp") refSpp = std::stoi(next());
+    if (a == "--quick") quick = true;
     else if (a == "--json") jsonPath = next();
-    else if (a == "--images") imageDir = next();
     else if (!a.empty() && a[0] != '-') scenePath = a;
-    else { std::fprintf(stderr, "usage: radgather-study [SCENE] [--size N] [--budget RAYS] [--ref-spp N] [--json FILE] [--images DIR]\n"); return 2; }
+    else { std::fprintf(stderr, "usage: radgather-study [SCENE] [--quick] [--json FILE]\n"); return 2; }
   }
   try {
     Scene sc = loadObj(scenePath);
@@ -159,14 +214,14 @@ int main(int argc, char** argv) {
     std::printf("\n1. Shadow-ray rate in the gather vs raw Embree rtcOccluded1 (same scene)\n");
     std::printf("%-24s %8s %6s %14s %14s %8s\n", "estimator", "threads", "K", "shadow Mray/s", "raw Mray/s", "ratio");
     for (int th : {1, 2}) {
-      double raw = rawOcclusionRate(s, th, 1 << 21) * 1e-6;
+      double raw = rawOcclusionRate(s, th, quick ? (1 << 17) : (1 << 21)) * 1e-6;
       J["raw_mrays_per_s"][std::to_string(th)] = raw;
       for (auto [e, m] : {std::pair{Estimator::LinkImportance, Method::A}, std::pair{Estimator::LinkImportance, Method::B},
                           std::pair{Estimator::LinkImportance, Method::C}, std::pair{Estimator::NextEvent, Method::B}}) {
         // K = gather samples per camera hit (1: one camera ray per shadow ray; 16: the camera
         // ray and look-ups are shared, as in a production final gather).
         for (int K : {1, 16}) {
-          Run r = render(s, sc, e, m, ColourMode::Balance, 16 / (K == 1 ? 1 : 4), 128, th, 1, K);
+          Run r = render(s, sc, e, m, ColourMode::Balance, (quick ? 4 : 16) / (K == 1 ? 1 : 4), quick ? 64 : 128, th, 1, K);
           double rate = double(r.st.shadowRays) / r.st.timeRender * 1e-6;
           std::string name = std::string(estimatorName(e)) + (e == Estimator::LinkImportance ? std::string(" ") + methodName(m) : "");
           std::printf("%-24s %8d %6d %14.2f %14.2f %7.0f%%\n", name.c_str(), th, K, rate, raw, 100 * rate / raw);
@@ -176,70 +231,17 @@ int main(int argc, char** argv) {
       }
     }
 
-    // 2. Noise at equal rays per pixel.
-    std::printf("\n2. RMSE at equal rays per pixel (%d rays incl. camera rays), %dx%d, reference: links B %d spp\n",
-                budget, size, size, refSpp);
-    auto tr = Clock::now();
-    // Two independent halves of the reference: their average is the reference, their
-    // difference measures its variance.
-    Run ref = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, std::max(1, refSpp / 2), size, 0, 12345);
-    Run ref2 = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, std::max(1, refSpp / 2), size, 0, 54321);
-    double refVar = 0;
-    for (size_t i = 0; i < ref.img.rgb.size(); ++i) {
-      double d = double(ref.img.rgb[i]) - ref2.img.rgb[i];
-      refVar += 0.25 * d * d;
-      ref.img.rgb[i] = 0.5f * (ref.img.rgb[i] + ref2.img.rgb[i]);
-    }
-    refVar /= ref.img.rgb.size();
-    std::printf("   reference: %.1f s, its own RMS error %.4g (from two independent halves)\n", since(tr),
-                std::sqrt(refVar));
-    const double ev = autoExposure(ref.img);
-    auto save = [&](const Image& img, std::string name) {
-      if (imageDir.empty()) return;
-      for (auto& ch : name)
-        if (ch == ' ') ch = '_';
-      writeExr(imageDir + "/" + name + ".exr", img);
-      writePng(imageDir + "/" + name + ".png", img, ev);
-    };
-    save(ref.img, "reference");
-    J["reference"] = {{"spp", refSpp}, {"rms_error", std::sqrt(refVar)}, {"size", size}};
-    struct Cfg { Estimator e; Method m; ColourMode c; };
-    const Cfg cfgs[] = {
-        {Estimator::Hemisphere, Method::B, ColourMode::Sum},        {Estimator::NextEvent, Method::B, ColourMode::Sum},
-        {Estimator::LinkImportance, Method::A, ColourMode::Balance}, {Estimator::LinkImportance, Method::B, ColourMode::Balance},
-        {Estimator::LinkImportance, Method::B, ColourMode::Sum},    {Estimator::LinkImportance, Method::C, ColourMode::Balance},
-        {Estimator::LinkImportance, Method::D, ColourMode::Balance},
-    };
-    std::printf("%-26s %8s %6s %10s %10s %10s %9s\n", "estimator", "rays/smp", "spp", "rays/pix", "RMSE", "RMSE raw", "time s");
-    double rmseNee = 0, rmseLinksB = 0;
-    for (const Cfg& c : cfgs) {
-      // Measure rays per sample on a small pilot, then choose spp for the budget.
-      Run pilot = render(s, sc, c.e, c.m, c.c, 4, 32, 0, 7);
-      double rps = pilot.st.raysPerSample();
-      int spp = std::max(1, int(std::lround(budget / rps)));
-      Run r = render(s, sc, c.e, c.m, c.c, spp, size, 0, 99);
-      double raw;
-      double e = rmse(r.img, ref.img, refVar, &raw);
-      std::string name = std::string(estimatorName(c.e));
-      if (c.e == Estimator::LinkImportance) name += std::string(" ") + methodName(c.m) + " " + colourName(c.c);
-      std::printf("%-26s %8.2f %6d %10.1f %10.4g %10.4g %9.3f\n", name.c_str(), r.st.raysPerSample(), spp,
-                  r.st.raysPerSample() * spp, e, raw, r.st.timeRender);
-      J["noise"][name] = {{"rays_per_sample", r.st.raysPerSample()}, {"spp", spp}, {"rmse", e}, {"rmse_raw", raw},
-                          {"time_s", r.st.timeRender}};
-      save(r.img, name);
-      if (c.e == Estimator::NextEvent) rmseNee = e;
-      if (c.e == Estimator::LinkImportance && c.m == Method::B && c.c == ColourMode::Balance) rmseLinksB = e;
-    }
-    if (rmseNee > 0) {
-      std::printf("   RMSE ratio links B / nee at equal rays: %.3f\n", rmseLinksB / rmseNee);
-      J["rmse_ratio_linksB_over_nee"] = rmseLinksB / rmseNee;
-    }
+    // 2. Cost per call of the units of a gather sample.
+    std::printf("\n2. Cost per call, 1 thread (ns)\n");
+    const size_t calls = quick ? (1 << 16) : (1 << 20);
+    J["per_sample_ns"] = perCallCosts(s, calls);
+    for (auto& [k, v] : J["per_sample_ns"].items()) std::printf("   %-52s %8.1f\n", k.c_str(), v.get<double>());
 
     // 3. Threads.
-    std::printf("\n3. Thread scaling (links B, 128x128, 16 spp)\n");
+    std::printf("\n3. Thread scaling (links B, 128x128, %d spp)\n", quick ? 4 : 16);
     double t1 = 0;
     for (int th : {1, 2}) {
-      Run r = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, 16, 128, th, 1);
+      Run r = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, quick ? 4 : 16, 128, th, 1);
       if (th == 1) t1 = r.st.timeRender;
       std::printf("   %d thread(s): %.3f s, speed-up %.2f\n", th, r.st.timeRender, t1 / r.st.timeRender);
       J["threads"][std::to_string(th)] = {{"time_s", r.st.timeRender}, {"speedup", t1 / r.st.timeRender}};

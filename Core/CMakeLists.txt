@@ -12,6 +12,7 @@ set(RG_CORE_SOURCES
   Sampling.cpp
   Image.cpp
   Gather.cpp
+  SceneExport.cpp
 )
 
 add_library(RadGatherCore STATIC ${RG_CORE_SOURCES})

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Idempotent set-up of every RadGather dependency from Debian 12 packages.
 # Safe to call on every build: it returns at once when everything is present.
+# libllvm19 is for the study only: Mitsuba 3's llvm_ad_rgb variant loads it (scripts/study.sh).
 set -euo pipefail
 
 PKGS=(
@@ -16,6 +17,7 @@ PKGS=(
   python3-numpy python3-matplotlib python3-pytest python3-venv python3-pip
   python3-pooch python3-typing-extensions
   xvfb xauth
+  libllvm19
 )
 
 missing=()
