@@ -173,9 +173,9 @@ def office():
             o.box((sx0 + 0.02, y + 0.03, sz0 + 0.1), (sx1 - 0.05, y + 0.33, sz0 + 0.6 + 0.1 * k), "books",
                   skip=("-x", "-y"))
     # filing cabinet in the front-right corner, with three drawer fronts
-    o.box((4.3, 0, 0.2), (4.8, 1.1, 0.8), "metal", skip=("-y", "+x"))
+    o.box((4.5, 0, 0.2), (5.0, 1.1, 0.8), "metal", skip=("-y", "+x"))  # against the right wall
     for k in range(3):
-        o.box((4.26, 0.08 + k * 0.34, 0.3), (4.3, 0.36 + k * 0.34, 0.7), "metal", skip=("+x",))
+        o.box((4.46, 0.08 + k * 0.34, 0.3), (4.5, 0.36 + k * 0.34, 0.7), "metal", skip=("+x",))
     n = o.write(os.path.join(DATA, "office.obj"),
                 "Furnished office for the accuracy study, at the paper's scale: a 5 x 3 x 4 m room,\n"
                 "four ceiling lights flush in the ceiling, two desks with monitors and chairs, a\n"

@@ -81,17 +81,21 @@ def bias_floor(a, b, ref, mask=None, ref_noise_rel=0.0):
 
 
 def fit_floor(spp, err):
-    """Least-squares fit of err^2 = a + b/spp with a, b >= 0 (error = bias floor + noise that
-    falls as 1/sqrt(spp)). Returns (floor = sqrt(a), b)."""
+    """Fit of err^2 = a + b/spp with a, b >= 0 (error = bias floor + noise that falls as
+    1/sqrt(spp)), by least squares on the relative residuals (a + b/spp - err^2) / err^2, so that
+    the low-spp points, whose squared errors are largest, do not hide the floor. Returns
+    (floor = sqrt(a), b)."""
     spp = np.asarray(spp, dtype=np.float64)
     e2 = np.asarray(err, dtype=np.float64) ** 2
-    X = np.stack([np.ones_like(spp), 1.0 / spp], axis=1)
-    sol, *_ = np.linalg.lstsq(X, e2, rcond=None)
+    w = 1.0 / e2
+    X = np.stack([np.ones_like(spp), 1.0 / spp], axis=1) * w[:, None]
+    sol, *_ = np.linalg.lstsq(X, e2 * w, rcond=None)
     a, b = float(sol[0]), float(sol[1])
     if a < 0:  # no floor visible: pure 1/spp
-        a, b = 0.0, float((e2 * (1 / spp)).sum() / ((1 / spp) ** 2).sum())
+        x = (1 / spp) * w
+        a, b = 0.0, float((x * (e2 * w)).sum() / (x * x).sum())
     if b < 0:  # no noise visible: constant
-        a, b = float(e2.mean()), 0.0
+        a, b = float((e2 * w * w).sum() / (w * w).sum()), 0.0
     return math.sqrt(a), b
 
 

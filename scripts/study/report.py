@@ -227,16 +227,18 @@ def write(J, out, mts):
               "fit err² = floor² + b/spp and time linear in spp (Mitsuba: floor 0, it is unbiased). The grey line "
               "in the plots is the reference's own noise.", "", "### The paper's findings, re-measured here", ""] + _findings(S) + [
               "", "### Whole pipeline: the cheapest setting for an error", "",
-              "| target | use | model time | floor at that eps | measured |", "|---|---|---|---|---|"]
+              "| target | use | model time | bias floor of that setting | measured (reference noise removed) |",
+              "|---|---|---|---|---|"]
         for t in S["tradeoff"]:
             if not t.get("estimator"):
                 L.append("| %s | not reachable with the measured eps values | – | – | – |" % pct(t["target"]))
                 continue
             meas = t.get("measured")
-            L.append("| %s | `--estimator %s --eps %g --spp %d` | %s | %s | %s |" % (
-                pct(t["target"]), t["estimator"].replace("links ", "links --method "), t["eps"], t["spp"],
+            setting = " ".join(t["setting"]) if "setting" in t else "--eps %g" % t["eps"]
+            L.append("| %s | `--estimator %s %s --spp %d` | %s | %s | %s |" % (
+                pct(t["target"]), t["estimator"].replace("links ", "links --method "), setting, t["spp"],
                 secs(t["model_time_s"]), pct(t["floor"]),
-                "%s in %s" % (pct(meas["rel_rmse"]), secs(meas["wall_s"])) if meas else "not run (long)"))
+                "%s in %s" % (pct(meas.get("rel_rmse_c", meas["rel_rmse"])), secs(meas["wall_s"])) if meas else "not run (long)"))
         L += ["", "### Radiosity solver", "", "![solver](%s)" % plot_solver(name, S, out), "",
               "| setting | elements | links | link store MiB | peak RSS MiB | mesh+solve s | flat image RMSE | "
               "gather bias floor | gather mean/ref |", "|---|---|---|---|---|---|---|---|---|"]

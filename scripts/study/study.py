@@ -243,7 +243,7 @@ class Study:
             b, bimg = self.run(obj, opt + ["--estimator", "nee", "--spp", str(bias_spp), "--seed", "22"], tag + "_b")
             floor = metrics.bias_floor(aimg, bimg, ref["img"], ref["mask"], ref["meta"]["noise_rel"])
             t = flat["time_s"]
-            row = {"kind": kind, "value": val, "elements": flat["elements"], "links": flat["links"],
+            row = {"kind": kind, "value": val, "args": opt, "elements": flat["elements"], "links": flat["links"],
                    "link_store_mib": flat["link_store_mib"], "peak_rss_mib": flat["peak_rss_mib"],
                    "solve_s": t["radiosity_total"] + t["mesh"] + t["load"],
                    "wall_flat_s": flat["wall_s"],
@@ -331,9 +331,10 @@ class Study:
         return F
 
     def pipeline_tradeoff(self, curves, sweep, targets=(0.05, 0.02, 0.01)):
-        """Best (eps, estimator, spp) for each error target, from the model
-        err^2 = floor(eps)^2 + noise_coeff(estimator)/spp and time = wall(eps) + gather_per_spp * spp."""
-        eps_rows = [r for r in sweep if r["kind"] == "eps"]
+        """Best (solver setting, estimator, spp) for each error target, from the model
+        err^2 = floor(setting)^2 + noise_coeff(estimator)/spp and
+        time = wall(setting, flat image) + gather time per spp * spp. The noise coefficient and
+        the gather's cost per spp are the default setting's; the floor is the setting's own."""
         out = []
         for x in targets:
             best = None
@@ -341,16 +342,16 @@ class Study:
                 pts = curves.get(label, [])
                 if len(pts) < 2:
                     continue
-                _, b = metrics.fit_floor([p["spp"] for p in pts], [p["rel_rmse_c"] for p in pts])
+                _, b = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])
                 per_spp = float(np.median([p["time_s"]["render"] / p["spp"] for p in pts]))
-                for r in eps_rows:
+                for r in sweep:
                     f = r["gather_bias_floor"]
                     if f >= x * 0.95:
                         continue
                     spp = max(1, int(math.ceil(b / (x * x - f * f))))
                     t = r["wall_flat_s"] + per_spp * spp
                     if best is None or t < best["model_time_s"]:
-                        best = {"target": x, "estimator": label, "eps": r["value"], "spp": spp,
+                        best = {"target": x, "estimator": label, "setting": r["args"], "spp": spp,
                                 "model_time_s": t, "floor": f}
             out.append(best or {"target": x, "estimator": None})
         return out
@@ -361,12 +362,13 @@ class Study:
         for r in rows:
             if not r.get("estimator") or r["model_time_s"] > 4 * self.cap_s:
                 continue
-            rec, img = self.run(obj, args_of[r["estimator"]] + ["--eps", str(r["eps"]), "--spp", str(r["spp"]),
-                                                                "--seed", "77"], "%s_verify_%g" % (name, r["target"]))
+            rec, img = self.run(obj, args_of[r["estimator"]] + r["setting"] + ["--spp", str(r["spp"]), "--seed", "77"],
+                                "%s_verify_%g" % (name, r["target"]))
             self.score(rec, img, ref)
-            r["measured"] = {k: rec[k] for k in ("rel_rmse", "mean_ratio", "wall_s")}
-            self.log("%s: to reach %.0f%%: %s eps %g spp %d -> measured %.2f%% in %.1f s" %
-                     (name, 100 * r["target"], r["estimator"], r["eps"], r["spp"], 100 * rec["rel_rmse"], rec["wall_s"]))
+            r["measured"] = {k: rec[k] for k in ("rel_rmse", "rel_rmse_c", "mean_ratio", "wall_s")}
+            self.log("%s: to reach %.0f%%: %s %s spp %d -> measured %.2f%% in %.1f s" %
+                     (name, 100 * r["target"], r["estimator"], " ".join(r["setting"]), r["spp"], 100 * rec["rel_rmse_c"],
+                      rec["wall_s"]))
 
     def machinery(self):
         exe = os.path.join(self.a.build, "bin", "radgather-study")
@@ -422,6 +424,30 @@ class Study:
             report.update_readme(self.J, self.out, SRC)
         self.log("wrote %s" % os.path.join(self.out, "report.md"))
 
+    def reanalyse(self):
+        """--reanalyse: the analysis, the verification runs and the report again, from the
+        measurements of an earlier run's study.json (no new references or curves)."""
+        import mts
+        self.mts = mts
+        self.variant = mts.pick_variant(self.a.variant)
+        with open(os.path.join(self.out, "study.json")) as f:
+            self.J = json.load(f)
+        self.quick = self.J["quick"]
+        for name, S in self.J["scenes"].items():
+            obj = os.path.join(SRC, S["obj"])
+            ref = {"img": mts.read_exr(os.path.join(self.out, S["reference"]["dir"], "ref.exr")),
+                   "mask": np.load(os.path.join(self.out, S["reference"]["dir"], "mask.npy")), "meta": S["reference"]}
+            S["reach"] = self.reach_table(S["gather"], S["mitsuba"])
+            S["findings"] = self.findings(S["gather"])
+            S["tradeoff"] = self.pipeline_tradeoff(S["gather"], S["solver"])
+            self.verify(name, obj, ref, S["tradeoff"])
+        self.save()
+        import report
+        report.write(self.J, self.out, mts)
+        if self.a.readme:
+            report.update_readme(self.J, self.out, SRC)
+        self.log("wrote %s" % os.path.join(self.out, "report.md"))
+
     def save(self):
         p = os.path.join(self.out, "study.json")
         with open(p + ".tmp", "w") as f:
@@ -438,6 +464,8 @@ def parse(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--variant", default=None, help="Mitsuba variant (default: llvm_ad_rgb, else scalar_rgb)")
     ap.add_argument("--readme", action="store_true", help="rewrite the README's study section (full mode)")
+    ap.add_argument("--reanalyse", action="store_true",
+                    help="redo the analysis and the report from OUT/study.json's measurements")
     a = ap.parse_args(argv)
     if a.readme and a.quick:
         ap.error("--readme needs the full study")
@@ -448,7 +476,9 @@ def parse(argv=None):
 
 if __name__ == "__main__":
     try:
-        Study(parse()).main()
+        a = parse()
+        st = Study(a)
+        st.reanalyse() if a.reanalyse else st.main()
     except (RuntimeError, ValueError, OSError, subprocess.CalledProcessError) as e:
         print("study: error: %s" % e, file=sys.stderr)
         sys.exit(1)
