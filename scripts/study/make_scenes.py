@@ -10,7 +10,9 @@
                      the solver into thousands of elements.
 
 Every face is counter-clockwise around its normal, which points into the room for the room's
-shell and out of the furniture. Boxes standing on something have no bottom face.
+shell and out of the furniture. Faces that would lie on another surface (a box's bottom on the
+floor, a shelf's ends on the sides) are left out: coincident faces make the closest hit
+ambiguous, for us and for the reference renderer alike.
 Units are metres; Ke is emitted radiance in W m^-2 sr^-1.
 """
 import os
@@ -154,7 +156,7 @@ def office():
     for dx in (0.4, 2.8):  # two desks along the back wall, monitor and chair each
         table(o, dx, 2.9, 1.6, 0.8, 0.74, "desk")
         o.box((dx + 0.55, 0.74, 3.35), (dx + 1.05, 0.8, 3.45), "metal", skip=("-y",))
-        o.box((dx + 0.75, 0.8, 3.38), (dx + 0.85, 1.0, 3.42), "metal", skip=("-y",))
+        o.box((dx + 0.75, 0.8, 3.38), (dx + 0.85, 1.0, 3.42), "metal", skip=("-y", "+y"))  # top: under the screen
         o.box((dx + 0.4, 1.0, 3.4), (dx + 1.2, 1.45, 3.44), "screen")
         cx, cz = dx + 0.55, 2.2
         o.box((cx, 0.42, cz), (cx + 0.5, 0.47, cz + 0.5), "chair")
@@ -168,7 +170,7 @@ def office():
     o.box((sx0, 0, sz1 - 0.03), (sx1, sh, sz1), "shelf", skip=("-y", "-x"))
     for k in range(5):
         y = 0.05 + k * 0.45
-        o.box((sx0, y, sz0 + 0.03), (sx1, y + 0.03, sz1 - 0.03), "shelf", skip=("-x",))
+        o.box((sx0, y, sz0 + 0.03), (sx1, y + 0.03, sz1 - 0.03), "shelf", skip=("-x", "-z", "+z"))  # ends: on the sides
         if k < 4:
             o.box((sx0 + 0.02, y + 0.03, sz0 + 0.1), (sx1 - 0.05, y + 0.33, sz0 + 0.6 + 0.1 * k), "books",
                   skip=("-x", "-y"))

@@ -234,9 +234,10 @@ def write(J, out, mts):
                 L.append("| %s | not reachable with the measured eps values | – | – | – |" % pct(t["target"]))
                 continue
             meas = t.get("measured")
-            setting = " ".join(t["setting"]) if "setting" in t else "--eps %g" % t["eps"]
-            L.append("| %s | `--estimator %s %s --spp %d` | %s | %s | %s |" % (
-                pct(t["target"]), t["estimator"].replace("links ", "links --method "), setting, t["spp"],
+            words = ["--estimator", t["estimator"].replace("links ", "links --method ")]
+            words += t["setting"] if "setting" in t else ["--eps", "%g" % t["eps"]]
+            L.append("| %s | `%s --spp %d` | %s | %s | %s |" % (
+                pct(t["target"]), " ".join(words), t["spp"],
                 secs(t["model_time_s"]), pct(t["floor"]),
                 "%s in %s" % (pct(meas.get("rel_rmse_c", meas["rel_rmse"])), secs(meas["wall_s"])) if meas else "not run (long)"))
         L += ["", "### Radiosity solver", "", "![solver](%s)" % plot_solver(name, S, out), "",

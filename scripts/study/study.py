@@ -55,6 +55,12 @@ GATHER = [
 KEEP_SPP = 64  # images kept for the report's panels
 
 
+def setting_args(kind, value):
+    """The radgather options of one solver setting of the sweep."""
+    return {"eps": ["--eps", str(value)], "vis_rays": ["--vis-rays", str(value)],
+            "patch_size": ["--patch-size", str(value)]}[kind]
+
+
 class Study:
     def __init__(self, a):
         self.a = a
@@ -234,14 +240,17 @@ class Study:
             bias_spp = 64
         rows = []
         for kind, val, _ in settings:
-            opt = {"eps": ["--eps", str(val)], "vis_rays": ["--vis-rays", str(val)],
-                   "patch_size": ["--patch-size", str(val)]}[kind]
+            opt = setting_args(kind, val)
             tag = "%s_solve_%s_%g" % (name, kind, val)
             flat, fimg = self.run(obj, opt + ["--estimator", "flat", "--spp", "16"], tag + "_flat")
             self.score(flat, fimg, ref)
             a, aimg = self.run(obj, opt + ["--estimator", "nee", "--spp", str(bias_spp), "--seed", "21"], tag + "_a")
             b, bimg = self.run(obj, opt + ["--estimator", "nee", "--spp", str(bias_spp), "--seed", "22"], tag + "_b")
             floor = metrics.bias_floor(aimg, bimg, ref["img"], ref["mask"], ref["meta"]["noise_rel"])
+            # nee's noise at this setting: the variance of one image is mean((a - b)^2) / 2, so
+            # rel. variance * spp is the coefficient b of err^2 = floor^2 + b / spp.
+            m = float(ref["img"][ref["mask"]].mean())
+            noise_coeff = float(((aimg - bimg)[ref["mask"]] ** 2).mean() / 2.0) / (m * m) * bias_spp
             t = flat["time_s"]
             row = {"kind": kind, "value": val, "args": opt, "elements": flat["elements"], "links": flat["links"],
                    "link_store_mib": flat["link_store_mib"], "peak_rss_mib": flat["peak_rss_mib"],
@@ -250,7 +259,8 @@ class Study:
                    "flat_rel_rmse": flat["rel_rmse"], "flat_mean_ratio": flat["mean_ratio"],
                    "gather_bias_floor": floor,
                    "gather_mean_ratio": metrics.mean_ratio(0.5 * (aimg + bimg), ref["img"], ref["mask"]),
-                   "nee_spp_for_floor": bias_spp}
+                   "nee_spp_for_floor": bias_spp, "nee_noise_coeff": noise_coeff,
+                   "nee_render_s_per_spp": 0.5 * (a["time_s"]["render"] + b["time_s"]["render"]) / bias_spp}
             rows.append(row)
             self.log("%s: %s=%g  %d elements, %d links, solve %.2f s, flat %.2f%%, gather floor %.2f%% (mean %.4f)" %
                      (name, kind, val, row["elements"], row["links"], row["solve_s"], 100 * row["flat_rel_rmse"],
@@ -332,27 +342,35 @@ class Study:
 
     def pipeline_tradeoff(self, curves, sweep, targets=(0.05, 0.02, 0.01)):
         """Best (solver setting, estimator, spp) for each error target, from the model
-        err^2 = floor(setting)^2 + noise_coeff(estimator)/spp and
-        time = wall(setting, flat image) + gather time per spp * spp. The noise coefficient and
-        the gather's cost per spp are the default setting's; the floor is the setting's own."""
-        out = []
-        for x in targets:
-            best = None
-            for label in ("nee", "links B", "links D", "hemisphere"):
+        err^2 = floor^2 + b/spp and time = wall(setting, flat image) + gather time per spp * spp.
+        nee is measured at every setting of the sweep (its floor, its b, its cost: the number
+        of emitter patches, hence its noise, changes with --patch-size); the link estimators
+        at the default setting, from their curves."""
+        cands = []
+        for r in sweep:
+            if "nee_noise_coeff" in r:
+                cands.append(("nee", setting_args(r["kind"], r["value"]), r["gather_bias_floor"], r["nee_noise_coeff"],
+                              r["nee_render_s_per_spp"], r["wall_flat_s"]))
+        default = next((r for r in sweep if r["kind"] == "eps" and abs(r["value"] - 2e-4) < 1e-12), None)
+        if default:
+            for label in ("links B", "links D"):
                 pts = curves.get(label, [])
                 if len(pts) < 2:
                     continue
                 _, b = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])
                 per_spp = float(np.median([p["time_s"]["render"] / p["spp"] for p in pts]))
-                for r in sweep:
-                    f = r["gather_bias_floor"]
-                    if f >= x * 0.95:
-                        continue
-                    spp = max(1, int(math.ceil(b / (x * x - f * f))))
-                    t = r["wall_flat_s"] + per_spp * spp
-                    if best is None or t < best["model_time_s"]:
-                        best = {"target": x, "estimator": label, "setting": r["args"], "spp": spp,
-                                "model_time_s": t, "floor": f}
+                floor = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])[0]
+                cands.append((label, [], max(floor, default["gather_bias_floor"]), b, per_spp, default["wall_flat_s"]))
+        out = []
+        for x in targets:
+            best = None
+            for label, args, f, b, per_spp, fixed in cands:
+                if f >= x * 0.95:
+                    continue
+                spp = max(1, int(math.ceil(b / (x * x - f * f))))
+                t = fixed + per_spp * spp
+                if best is None or t < best["model_time_s"]:
+                    best = {"target": x, "estimator": label, "setting": args, "spp": spp, "model_time_s": t, "floor": f}
             out.append(best or {"target": x, "estimator": None})
         return out
 
