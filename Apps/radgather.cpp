@@ -10,6 +10,7 @@
 #include "SceneExport.h"
 #include "Stats.h"
 #include "VtpWriter.h"
+#include "gather/Estimator.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -130,7 +131,7 @@ int runSolve(CommonArgs& c, SolveArgs& a) {
 
 int runRender(CommonArgs& c, RenderArgs& a) {
   rg::GatherOptions go;
-  go.estimator = rg::parseEstimator(a.estimator);
+  go.estimator = rg::findEstimator(a.estimator).name;
   go.method = rg::parseMethod(a.method);
   go.colour = rg::parseColour(a.colour);
   go.spp = a.spp;
@@ -181,10 +182,10 @@ int runRender(CommonArgs& c, RenderArgs& a) {
                 " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
                 "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
                 "  wrote     %s%s%s\n",
-                rg::estimatorName(go.estimator),
-                go.estimator == rg::Estimator::LinkImportance ? " method " : "",
-                go.estimator == rg::Estimator::LinkImportance ? rg::methodName(go.method) : "",
-                go.estimator == rg::Estimator::LinkImportance
+                go.estimator.c_str(),
+                g.estimator().usesMethod ? " method " : "",
+                g.estimator().usesMethod ? rg::methodName(go.method) : "",
+                g.estimator().usesColour
                     ? (go.colour == rg::ColourMode::Sum ? " colour sum" : " colour balance") : "",
                 go.width, go.height, go.spp, go.hitSamples, gs.timeRender, gs.mraysPerSec,
                 (unsigned long long)gs.cameraRays, (unsigned long long)gs.shadowRays,
@@ -195,7 +196,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   std::cout << buf;
   if (!a.stats.empty()) {
     nlohmann::json j = nlohmann::json::parse(rg::statsJson(s.rep));
-    j["gather"] = {{"estimator", rg::estimatorName(go.estimator)},
+    j["gather"] = {{"estimator", go.estimator},
                    {"method", rg::methodName(go.method)},
                    {"colour", rg::colourName(go.colour)},
                    {"width", go.width},
@@ -289,8 +290,10 @@ int main(int argc, char** argv) {
   render->add_option("--occluded-weight", ra.occludedWeight,
                      "links: defensive choice weight of links the solver found occluded (relative to F*L)")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  render->add_option("--estimator", ra.estimator, "hemisphere | nee | formfactors | links | flat | gouraud")
-      ->capture_default_str();
+  std::string estimatorHelp = "final gather estimator:";
+  for (const rg::EstimatorInfo* e : rg::estimatorRegistry())
+    estimatorHelp += std::string("\n    ") + e->name + " (" + e->section + "): " + e->help;
+  render->add_option("--estimator", ra.estimator, estimatorHelp)->capture_default_str();
   render->add_option("--method", ra.method, "links estimator: A area, B solid angle, C cosine box, D analytic")
       ->capture_default_str();
   render->add_option("--colour", ra.colour, "links estimator: sum | balance")->capture_default_str();
@@ -303,7 +306,22 @@ int main(int argc, char** argv) {
   exp->add_option("--patch-size", exportPatchSize, "longest patch edge in scene units (0: as input)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
 
+  bool estimatorsJson = false;
+  auto* est = app.add_subcommand("estimators", "List the final gather's estimators (the registry)");
+  est->add_flag("--json", estimatorsJson, "as JSON");
+
   CLI11_PARSE(app, argc, argv);
+  if (*est) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const rg::EstimatorInfo* e : rg::estimatorRegistry()) {
+      j.push_back({{"name", e->name}, {"label", e->label}, {"section", e->section}, {"help", e->help},
+                   {"uses_method", e->usesMethod}, {"uses_colour", e->usesColour},
+                   {"display", e->makeDisplay != nullptr}});
+      if (!estimatorsJson) std::printf("%-12s %-4s %s\n", e->name, e->section, e->help);
+    }
+    if (estimatorsJson) std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
   try {
     if (*solve) return runSolve(common, sa);
     if (*render) return runRender(common, ra);

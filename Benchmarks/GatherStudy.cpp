@@ -88,7 +88,7 @@ struct Run {
   GatherStats st;
 };
 
-Run render(const RadiositySolver& s, const Scene& sc, Estimator e, Method m, ColourMode c, int spp, int size,
+Run render(const RadiositySolver& s, const Scene& sc, const std::string& e, Method m, ColourMode c, int spp, int size,
            int threads, uint64_t seed, int hitSamples = 1) {
   GatherOptions o;
   o.hitSamples = hitSamples;
@@ -216,14 +216,14 @@ int main(int argc, char** argv) {
     for (int th : {1, 2}) {
       double raw = rawOcclusionRate(s, th, quick ? (1 << 17) : (1 << 21)) * 1e-6;
       J["raw_mrays_per_s"][std::to_string(th)] = raw;
-      for (auto [e, m] : {std::pair{Estimator::LinkImportance, Method::A}, std::pair{Estimator::LinkImportance, Method::B},
-                          std::pair{Estimator::LinkImportance, Method::C}, std::pair{Estimator::NextEvent, Method::B}}) {
+      for (auto [e, m] : {std::pair<std::string, Method>{"links", Method::A}, std::pair<std::string, Method>{"links", Method::B},
+                          std::pair<std::string, Method>{"links", Method::C}, std::pair<std::string, Method>{"nee", Method::B}}) {
         // K = gather samples per camera hit (1: one camera ray per shadow ray; 16: the camera
         // ray and look-ups are shared, as in a production final gather).
         for (int K : {1, 16}) {
           Run r = render(s, sc, e, m, ColourMode::Balance, (quick ? 4 : 16) / (K == 1 ? 1 : 4), quick ? 64 : 128, th, 1, K);
           double rate = double(r.st.shadowRays) / r.st.timeRender * 1e-6;
-          std::string name = std::string(estimatorName(e)) + (e == Estimator::LinkImportance ? std::string(" ") + methodName(m) : "");
+          std::string name = e + (e == "links" ? std::string(" ") + methodName(m) : "");
           std::printf("%-24s %8d %6d %14.2f %14.2f %7.0f%%\n", name.c_str(), th, K, rate, raw, 100 * rate / raw);
           J["ray_rate"][name][std::to_string(th)]["K" + std::to_string(K)] = {
               {"shadow_mrays_per_s", rate}, {"ratio_to_raw", rate / raw}, {"all_mrays_per_s", r.st.mraysPerSec}};
@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
     std::printf("\n3. Thread scaling (links B, 128x128, %d spp)\n", quick ? 4 : 16);
     double t1 = 0;
     for (int th : {1, 2}) {
-      Run r = render(s, sc, Estimator::LinkImportance, Method::B, ColourMode::Balance, quick ? 4 : 16, 128, th, 1);
+      Run r = render(s, sc, "links", Method::B, ColourMode::Balance, quick ? 4 : 16, 128, th, 1);
       if (th == 1) t1 = r.st.timeRender;
       std::printf("   %d thread(s): %.3f s, speed-up %.2f\n", th, r.st.timeRender, t1 / r.st.timeRender);
       J["threads"][std::to_string(th)] = {{"time_s", r.st.timeRender}, {"speedup", t1 / r.st.timeRender}};

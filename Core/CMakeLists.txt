@@ -13,6 +13,15 @@ set(RG_CORE_SOURCES
   Image.cpp
   Gather.cpp
   SceneExport.cpp
+  gather/GatherKernel.cpp
+  gather/LinkMethods.cpp
+  gather/Registry.cpp
+  gather/Hemisphere.cpp
+  gather/NextEvent.cpp
+  gather/FormFactors.cpp
+  gather/LinkImportance.cpp
+  gather/RadiosityDisplay.cpp
+  gather/TileRenderer.cpp
 )
 
 add_library(RadGatherCore STATIC ${RG_CORE_SOURCES})

@@ -6,6 +6,8 @@
 #include "Geometry.h"
 #include "Image.h"
 #include "Scene.h"
+#include "gather/GatherKernel.h"
+#include "gather/LinkMethods.h"
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -17,31 +19,19 @@
 namespace rg {
 
 class RadiositySolver;
-class AliasTable;
-struct Rng;
-struct Link;
+class IrradianceEstimator;
+class RadianceDisplay;
+struct EstimatorInfo;
 
-enum class Estimator {
-  Hemisphere,       ///< 2.1 cosine-weighted hemisphere, L~ at the hit (paper Fig. 1)
-  NextEvent,        ///< 2.2 emitters sampled explicitly + hemisphere for L~ - L~e (Fig. 2)
-  FormFactors,      ///< 2.3 sum over the linked elements of L_j F(dA_x -> j) (section 2.1)
-  LinkImportance,   ///< 2.4 choose a link j with P_j ~ F_pj L_j, then method A-D (section 3)
-  RadiosityFlat,    ///< 2.5 the radiosity solution itself, constant per element
-  RadiosityGouraud  ///< 2.5 the radiosity solution interpolated from vertex averages
-};
-enum class Method { A, B, C, D };  ///< area, solid angle, cosine-box rejection, analytic
 enum class ColourMode { Sum, Balance };
-
-const char* estimatorName(Estimator e);
-const char* methodName(Method m);
 const char* colourName(ColourMode c);
-/// Parse names as printed by the functions above (case-insensitive); throw rg::Error.
-Estimator parseEstimator(const std::string& s);
-Method parseMethod(const std::string& s);
+/// Parses sum, balance (case-insensitive); throws rg::Error.
 ColourMode parseColour(const std::string& s);
 
 struct GatherOptions {
-  Estimator estimator = Estimator::LinkImportance;
+  /// A name of estimatorRegistry() (gather/Estimator.h): hemisphere, nee, formfactors, links,
+  /// flat, gouraud.
+  std::string estimator = "links";
   Method method = Method::B;
   ColourMode colour = ColourMode::Balance;
   int width = 256, height = 256;
@@ -87,78 +77,43 @@ struct PinholeCamera {
   int width, height;
 };
 
+/// The final gather over a solved scene: the estimator named by the options (from the
+/// registry), the kernel of shared services, and the tile renderer.
 class Gatherer {
 public:
   Gatherer(const RadiositySolver& solver, GatherOptions opt);
   ~Gatherer();
-  /// The checks the constructor makes on the options alone (sizes, samples, camera), so a
-  /// caller can refuse bad options before solving. Throws rg::Error.
+  /// The checks the constructor makes on the options alone (estimator name, sizes, samples,
+  /// camera), so a caller can refuse bad options before solving. Throws rg::Error.
   static void validate(const GatherOptions& opt);
 
   /// Render the image (TBB-parallel over tiles; identical for any thread count).
   Image render();
   const GatherStats& stats() const { return stats_; }
   const GatherOptions& options() const { return opt_; }
+  const EstimatorInfo& estimator() const { return *info_; }
+  const GatherKernel& kernel() const { return *kernel_; }
+  /// The estimator is a radiosity display (flat, gouraud): it returns L, not an estimate of I.
+  bool isDisplay() const { return display_ != nullptr; }
 
-  /// One sample of I(x) = integral L~ G dA at surface point x of leaf element `leaf`
-  /// (normal of the element), with the configured estimator. `rays` counts the rays cast.
-  /// `stratum`/`strata` stratify the choices over a pixel's samples (0/1: none).
-  /// `cache`, if given, keeps the samplers built for x's links across calls at the same x
-  /// (call resetHitCache when x changes).
-  /// `batch`, if given, defers the shadow rays: their contributions are added to
-  /// batch->accum when the batch is flushed (16 at a time, as one Embree packet; call
-  /// flushShadows at the end).
-  struct HitCache;
-  struct ShadowBatch;
-  RGB sampleIrradiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
-                       const double u[2], uint64_t rays[3], HitCache* cache = nullptr,
-                       ShadowBatch* batch = nullptr) const;
-  void flushShadows(ShadowBatch& b) const;
-  /// Full estimate of L(x) for one sample (Le + rho/pi * I).
-  RGB sampleRadiance(const Vec3& x, int leaf, Rng& rng, int stratum, int strata,
-                     const double u[2], uint64_t rays[3]) const;
-  static std::unique_ptr<HitCache, void (*)(HitCache*)> makeHitCache();
-  static void resetHitCache(HitCache& c);
+  /// One sample of I(x) = integral L~ G dA at p with the configured estimator (0 for a display).
+  RGB irradiance(const GatherPoint& p, SampleContext& c) const;
+  /// One sample of L(x) = Le + rho/pi * I at p (a display: the solution's L at p).
+  RGB radiance(const GatherPoint& p, SampleContext& c) const;
 
   /// Leaf element under element e that contains point y (y in e's plane).
-  int locateLeaf(int e, const Vec3& y) const;
-  /// The exact value of I(x) when every link of the leaf (and its ancestors) is fully visible:
-  /// sum over their leaf descendants k of L_k * projectedSolidAngle(x -> k). (Used by method D
-  /// and the per-pixel form factor estimator.)
-  RGB analyticIrradiance(const Vec3& x, int leaf) const;
+  int locateLeaf(int e, const Vec3& y) const { return kernel_->locateLeaf(e, y); }
+  /// The exact I(x) when every link of the leaf (and its ancestors) is fully visible.
+  RGB analyticIrradiance(const Vec3& x, int leaf) const { return kernel_->analyticIrradiance(x, leaf); }
 
 private:
-  struct Table;
-  struct PatchFrame;
-  void buildPatchFrames();
-  void patchParams(int patch, const Vec3& y, double& a, double& b) const;
-  const Table& table(int leaf) const;
-  RGB estimateLink(const Vec3& x, const Vec3& n, int source, bool full, Method m, Rng& rng,
-                   const double* u, uint64_t rays[3], HitCache* cache, double weight,
-                   ShadowBatch* batch) const;
-  RGB shadowed(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, const RGB& value,
-               uint64_t rays[3], ShadowBatch* batch) const;
-  RGB sampleTerm(const Vec3& x, const Vec3& n, int source, const Vec3& dir, double& t) const;
-  RGB analyticTerm(const Vec3& x, const Vec3& n, int source) const;
-  RGB gouraud(const Vec3& x, int leaf) const;
-  void buildGouraud();
-
   const RadiositySolver& s_;
   GatherOptions opt_;
   GatherStats stats_;
-  std::vector<int> emitters_;  ///< patches with emission
-  std::unique_ptr<AliasTable> emitterTable_;  ///< emitters by power, when there are many
-  mutable std::vector<std::unique_ptr<Table>> tables_;
-  mutable std::unique_ptr<std::once_flag[]> tableOnce_;
-  mutable std::atomic<uint64_t> tablesBuilt_{0};
-  mutable std::atomic<uint64_t> tableBytes_{0};
-  std::vector<std::array<RGB, 4>> cornerL_;
-  std::vector<PatchFrame> frames_;
-  struct ElementSampling {
-    double childCdf[3] = {0.25, 0.5, 0.75};  ///< cumulative area fractions of children 0..2
-    double firstTriangle = 0.5;              ///< quads: area(v0 v1 v2) / area
-  };
-  std::vector<ElementSampling> sampling_;  ///< Gouraud: radiance at each leaf corner
+  const EstimatorInfo* info_ = nullptr;
+  std::unique_ptr<GatherKernel> kernel_;
+  std::unique_ptr<IrradianceEstimator> estimator_;
+  std::unique_ptr<RadianceDisplay> display_;
 };
 
 } // namespace rg

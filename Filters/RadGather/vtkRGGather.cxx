@@ -2,6 +2,7 @@
 #include "vtkRGConvert.h"
 
 #include "Error.h"
+#include "gather/Estimator.h"
 
 #include <vtkCamera.h>
 #include <vtkDataObject.h>
@@ -49,19 +50,18 @@ vtkMTimeType vtkRGGather::GetMTime()
 
 void vtkRGGather::SetEstimatorName(const char* name)
 {
-  try
+  const int i = rg::estimatorIndex(name ? name : "");
+  if (i < 0)
   {
-    this->SetEstimator(static_cast<int>(rg::parseEstimator(name ? name : "")));
+    vtkErrorMacro(<< "unknown estimator '" << (name ? name : "") << "' (" << rg::estimatorNames() << ")");
+    return;
   }
-  catch (const rg::Error& e)
-  {
-    vtkErrorMacro(<< e.what());
-  }
+  this->SetEstimator(i);
 }
 
 const char* vtkRGGather::GetEstimatorName()
 {
-  return rg::estimatorName(static_cast<rg::Estimator>(this->Estimator));
+  return rg::estimatorRegistry()[static_cast<size_t>(this->Estimator)]->name;
 }
 
 void vtkRGGather::SetMethodName(const char* name)
@@ -149,7 +149,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     this->UpdateProgress(0.02);
 
     rg::GatherOptions go;
-    go.estimator = static_cast<rg::Estimator>(this->Estimator);
+    go.estimator = rg::estimatorRegistry()[static_cast<size_t>(this->Estimator)]->name;
     go.method = static_cast<rg::Method>(this->Method);
     go.colour = static_cast<rg::ColourMode>(this->Colour);
     go.width = this->Width;

@@ -34,7 +34,8 @@ public:
   vtkTypeMacro(vtkRGGather, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Estimators, in the order of rg::Estimator.
+  /// Estimators: the indices of rg::estimatorRegistry() (gather/Estimator.h), which also feeds
+  /// the ParaView drop-down; a test checks that the three agree.
   enum EstimatorType
   {
     HEMISPHERE = 0,  ///< "hemisphere": cosine-weighted hemisphere sampling
@@ -62,8 +63,8 @@ public:
   void SetLinksConnection(vtkAlgorithmOutput* a) { this->SetInputConnection(1, a); }
 
   ///@{
-  /// Estimator, one of EstimatorType; default LINKS. SetEstimatorName takes the names of
-  /// rg::parseEstimator (hemisphere, nee, formfactors, links, flat, gouraud).
+  /// Estimator, one of EstimatorType; default LINKS. SetEstimatorName takes the registry's
+  /// names (hemisphere, nee, formfactors, links, flat, gouraud).
   vtkSetClampMacro(Estimator, int, HEMISPHERE, GOURAUD);
   vtkGetMacro(Estimator, int);
   void SetEstimatorName(const char* name);

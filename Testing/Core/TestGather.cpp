@@ -5,6 +5,7 @@
 #include "Meshing.h"
 #include "Radiosity.h"
 #include "Sampling.h"
+#include "gather/Estimator.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 #include <cmath>
@@ -21,10 +22,13 @@ struct Estimate { RGB mean, se; };
 Estimate sampleMany(const Gatherer& g, const Vec3& x, int leaf, int M, uint64_t seed) {
   Rng rng(seed, 17);
   RGB sum(0.0), sum2(0.0);
-  uint64_t rays[3] = {0, 0, 0};
+  RayCounts rays;
+  const GatherPoint p{x, g.kernel().elements()[leaf].normal, leaf};
   for (int i = 0; i < M; ++i) {
-    const double u[2] = {rng.uniform(), rng.uniform()};
-    RGB v = g.sampleIrradiance(x, leaf, rng, 0, 1, u, rays);
+    SampleContext c(rng, rays);
+    c.u[0] = rng.uniform();
+    c.u[1] = rng.uniform();
+    RGB v = g.irradiance(p, c);
     sum += v;
     sum2 += v * v;
   }
@@ -62,7 +66,7 @@ RadiosityOptions patchLevelFurnaceOptions() {
   return ro;
 }
 
-GatherOptions opts(Estimator e, Method m = Method::B, ColourMode c = ColourMode::Balance) {
+GatherOptions opts(const std::string& e, Method m = Method::B, ColourMode c = ColourMode::Balance) {
   GatherOptions o;
   o.estimator = e;
   o.method = m;
@@ -88,17 +92,17 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
   ASSERT_GT(s.stats().linksPartial, 0);
   const int floor = 2;  // y = 0 face
   const Vec3 points[3] = {Vec3(0.5, 0.0, 0.5), Vec3(0.25, 0.0, 0.6), Vec3(0.1, 0.0, 0.1)};
-  struct Cfg { Estimator e; Method m; ColourMode c; int M; };
+  struct Cfg { std::string e; Method m; ColourMode c; int M; };
   const Cfg cfgs[] = {
-      {Estimator::Hemisphere, Method::B, ColourMode::Sum, 400000},
-      {Estimator::NextEvent, Method::B, ColourMode::Sum, 100000},
-      {Estimator::LinkImportance, Method::A, ColourMode::Balance, 100000},
-      {Estimator::LinkImportance, Method::B, ColourMode::Balance, 100000},
-      {Estimator::LinkImportance, Method::B, ColourMode::Sum, 100000},
-      {Estimator::LinkImportance, Method::C, ColourMode::Balance, 100000},
-      {Estimator::LinkImportance, Method::D, ColourMode::Balance, 100000},
+      {"hemisphere", Method::B, ColourMode::Sum, 400000},
+      {"nee", Method::B, ColourMode::Sum, 100000},
+      {"links", Method::A, ColourMode::Balance, 100000},
+      {"links", Method::B, ColourMode::Balance, 100000},
+      {"links", Method::B, ColourMode::Sum, 100000},
+      {"links", Method::C, ColourMode::Balance, 100000},
+      {"links", Method::D, ColourMode::Balance, 100000},
   };
-  Gatherer ref(s, opts(Estimator::FormFactors));
+  Gatherer ref(s, opts("formfactors"));
   for (const Vec3& x : points) {
     const int leaf = ref.locateLeaf(floor, x);
     Estimate r = sampleMany(ref, x, leaf, 20000, 1);
@@ -107,11 +111,11 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
       Gatherer g(s, opts(c.e, c.m, c.c));
       Estimate e = sampleMany(g, x, leaf, c.M, 2);
       if (getenv("RG_VERBOSE"))
-        printf("%-12s %s %-8s at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", estimatorName(c.e),
+        printf("%-12s %s %-8s at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
                methodName(c.m), colourName(c.c), x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(e.mean[ch], r.mean[ch], 5 * std::hypot(e.se[ch], r.se[ch]))
-            << estimatorName(c.e) << " " << methodName(c.m) << " " << colourName(c.c) << " at ("
+            << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " at ("
             << x.x << "," << x.z << ") channel " << ch;
     }
   }
@@ -136,7 +140,7 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
   for (const auto& el : s.elements()) ASSERT_NEAR(el.L.r, expect, 1e-10 * expect);
-  auto render = [&](Estimator e, Method m, int spp) {
+  auto render = [&](const std::string& e, Method m, int spp) {
     GatherOptions o = opts(e, m);
     o.width = 24;
     o.height = 16;
@@ -144,9 +148,9 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
     Gatherer g(s, o);
     return g.render();
   };
-  for (Estimator e : {Estimator::FormFactors, Estimator::Hemisphere}) {
+  for (std::string e : {"formfactors", "hemisphere"}) {
     Image img = render(e, Method::D, 4);
-    for (size_t i = 0; i < img.rgb.size(); ++i) ASSERT_NEAR(img.rgb[i], expect, 1e-6 * expect) << estimatorName(e);
+    for (size_t i = 0; i < img.rgb.size(); ++i) ASSERT_NEAR(img.rgb[i], expect, 1e-6 * expect) << e;
   }
   auto meanVar = [](const Image& img, double& mean, double& seMean) {
     double m = 0, v = 0;
@@ -159,9 +163,9 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
     seMean = std::sqrt(v) / n;  // pixels are independent
     return v / n;               // mean per-pixel variance of the pixel estimate
   };
-  Image d = render(Estimator::LinkImportance, Method::D, 64);
+  Image d = render("links", Method::D, 64);
   for (size_t i = 0; i < d.rgb.size(); ++i) EXPECT_NEAR(d.rgb[i], expect, 5 * d.stdErr[i] + 1e-6) << i;
-  Image nee = render(Estimator::NextEvent, Method::B, 64);
+  Image nee = render("nee", Method::B, 64);
   double mD, seD, mN, seN;
   const double varD = meanVar(d, mD, seD), varN = meanVar(nee, mN, seN);
   EXPECT_NEAR(mN, expect, 5 * seN);
@@ -176,7 +180,7 @@ TEST(Gather, DeterministicAcrossThreadCounts) {
   s.solve();
   Image img[3];
   for (int k = 0; k < 3; ++k) {
-    GatherOptions o = opts(Estimator::LinkImportance, Method::C);
+    GatherOptions o = opts("links", Method::C);
     o.width = 40;
     o.height = 30;
     o.spp = 4;
@@ -198,7 +202,7 @@ TEST(Gather, SamplingTablesAreBuiltOncePerLeaf) {
   PatchMesh mesh = meshScene(occludedScene());
   RadiositySolver s(mesh, RadiosityOptions());
   s.solve();
-  GatherOptions o = opts(Estimator::LinkImportance);
+  GatherOptions o = opts("links");
   o.width = 16;
   o.height = 16;
   o.spp = 64;
@@ -216,26 +220,26 @@ TEST(Gather, BadOptionsAreErrors) {
   PatchMesh mesh = meshScene(uniformBox(0.5, 1.0));
   RadiositySolver s(mesh, RadiosityOptions());
   s.solve();
-  GatherOptions o = opts(Estimator::LinkImportance);
+  GatherOptions o = opts("links");
   o.spp = 0;
   EXPECT_THROW(Gatherer(s, o), Error);
-  o = opts(Estimator::LinkImportance);
+  o = opts("links");
   o.camera.target = o.camera.eye;
   EXPECT_THROW(Gatherer(s, o), Error);
-  o = opts(Estimator::LinkImportance);
+  o = opts("links");
   o.camera.fovyDeg = 180;
   EXPECT_THROW(Gatherer(s, o), Error);
-  o = opts(Estimator::LinkImportance);
+  o = opts("links");
   o.width = 0;
   EXPECT_THROW(Gatherer(s, o), Error);
-  o = opts(Estimator::LinkImportance);
+  o = opts("links");
   o.spp = 1 << 20;
   o.hitSamples = 1 << 10;  // 2^30 samples per pixel: refused, not overflowed
   EXPECT_THROW(Gatherer(s, o), Error);
-  o = opts(Estimator::LinkImportance);
+  o = opts("links");
   o.hitSamples = 0;
   EXPECT_THROW(Gatherer(s, o), Error);
-  EXPECT_THROW(parseEstimator("nope"), Error);
+  EXPECT_THROW(findEstimator("nope"), Error);
   EXPECT_THROW(parseMethod("E"), Error);
   EXPECT_EQ(parseMethod("c"), Method::C);
 }
@@ -258,7 +262,7 @@ TEST(Gather, LocateLeafFindsTheContainingLeaf) {
   RadiositySolver s(mesh, ro);
   s.solve();
   ASSERT_GE(s.stats().maxLevel, 3);
-  Gatherer g(s, opts(Estimator::LinkImportance));
+  Gatherer g(s, opts("links"));
   Rng rng(9, 9);
   int checked = 0, deep = 0;
   for (int p = 0; p < s.stats().patches; ++p) {
@@ -292,26 +296,26 @@ TEST(Gather, RadiosityDisplayFlatAndGouraud) {
     PatchMesh mesh = meshScene(uniformBox(rho, Le));
     RadiositySolver s(mesh, patchLevelFurnaceOptions());
     s.solve();
-    for (Estimator e : {Estimator::RadiosityFlat, Estimator::RadiosityGouraud}) {
+    for (std::string e : {"flat", "gouraud"}) {
       GatherOptions o = opts(e);
       o.width = 16;
       o.height = 12;
       o.spp = 4;
       Gatherer g(s, o);
       Image img = g.render();
-      for (float v : img.rgb) ASSERT_NEAR(v, expect, 1e-6 * expect) << estimatorName(e);
+      for (float v : img.rgb) ASSERT_NEAR(v, expect, 1e-6 * expect) << e;
       EXPECT_EQ(g.stats().shadowRays + g.stats().hemisphereRays, 0u);
     }
   }
   PatchMesh mesh = meshScene(loadObj(RG_DATA_DIR "/cornell_box.obj"));
   RadiositySolver s(mesh, RadiosityOptions());
   s.solve();
-  Gatherer g(s, opts(Estimator::RadiosityGouraud));
+  Gatherer g(s, opts("gouraud"));
   const auto& el = s.elements();
   std::map<std::tuple<int, long long, long long, long long, long long, long long, long long>, int> edges;
   auto key = [](const Vec3& v) { return std::array<long long, 3>{std::llround(v.x * 1e6), std::llround(v.y * 1e6), std::llround(v.z * 1e6)}; };
   Rng rng(1, 1);
-  uint64_t rays[3] = {0, 0, 0};
+  RayCounts rays;
   int pairs = 0, differ = 0;
   for (size_t i = 0; i < el.size(); ++i) {
     if (!el[i].isLeaf()) continue;
@@ -324,8 +328,9 @@ TEST(Gather, RadiosityDisplayFlatAndGouraud) {
       if (it == edges.end()) { edges[t] = static_cast<int>(i); continue; }
       const int jdx = it->second;
       const Vec3 mid = 0.5 * (p.v[k] + p.v[(k + 1) % p.n]);
-      RGB va = g.sampleRadiance(mid, static_cast<int>(i), rng, 0, 1, nullptr, rays);
-      RGB vb = g.sampleRadiance(mid, jdx, rng, 0, 1, nullptr, rays);
+      SampleContext c(rng, rays);
+      RGB va = g.radiance(GatherPoint{mid, el[i].normal, static_cast<int>(i)}, c);
+      RGB vb = g.radiance(GatherPoint{mid, el[jdx].normal, jdx}, c);
       ++pairs;
       for (int c = 0; c < 3; ++c)
         if (std::abs(va[c] - vb[c]) > 1e-9 * std::max(1.0, std::abs(va[c]))) ++differ;
@@ -345,18 +350,18 @@ TEST(Gather, FurnaceAtAnyScaleAndPosition) {
     PatchMesh mesh = meshScene(uniformBox(rho, Le, scale, o));
     RadiositySolver s(mesh, patchLevelFurnaceOptions());
     s.solve();
-    for (Estimator e : {Estimator::FormFactors, Estimator::LinkImportance}) {
+    for (std::string e : {"formfactors", "links"}) {
       GatherOptions g = opts(e, Method::B);
       g.camera.eye = o + scale * Vec3(0.5, 0.5, 0.05);
       g.camera.target = o + scale * Vec3(0.5, 0.5, 1.0);
       g.width = 12;
       g.height = 8;
-      g.spp = e == Estimator::FormFactors ? 1 : 64;
+      g.spp = e == "formfactors" ? 1 : 64;
       Gatherer gg(s, g);
       Image img = gg.render();
       for (size_t i = 0; i < img.rgb.size(); ++i) {
-        const double tol = e == Estimator::FormFactors ? 1e-6 * expect : 5 * img.stdErr[i] + 1e-6;
-        ASSERT_NEAR(img.rgb[i], expect, tol) << estimatorName(e) << " scale " << scale << " value " << i;
+        const double tol = e == "formfactors" ? 1e-6 * expect : 5 * img.stdErr[i] + 1e-6;
+        ASSERT_NEAR(img.rgb[i], expect, tol) << e << " scale " << scale << " value " << i;
       }
     }
   }

@@ -1,0 +1,187 @@
+#pragma once
+// The services every final-gather estimator draws on, over one radiosity solution:
+// - the per-receiver link tables: the links of a leaf and of its ancestors, with alias tables of
+//   P_j ~ F_pj vis_pj L_j per channel and for the summed channels (paper eq. 7);
+// - point location in the element hierarchy (O(1) per level, from the patch's parameters);
+// - the one shadow-ray path of every estimator, immediate or batched into Embree packets;
+// - the exact terms of fully visible links (Lambert's formula);
+// - the per-hit cache of samplers and the cosine hemisphere gather shared by 2.1 and 2.2.
+// The sample's state travels in small named structs: GatherPoint, SampleContext, RayCounts.
+#include "Geometry.h"
+#include "Sampling.h"
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+#include <glm/vec2.hpp>
+
+namespace rg {
+
+class RadiositySolver;
+class RayScene;
+struct Element;
+
+/// Rays cast, by kind.
+struct RayCounts {
+  uint64_t camera = 0, shadow = 0, hemisphere = 0;
+  RayCounts& operator+=(const RayCounts& o) {
+    camera += o.camera;
+    shadow += o.shadow;
+    hemisphere += o.hemisphere;
+    return *this;
+  }
+};
+
+/// The point gathered at: x on the plane of leaf element `leaf`, n that element's normal.
+struct GatherPoint {
+  Vec3 x;
+  Vec3 n;
+  int leaf = -1;
+};
+
+/// Samplers built for the links of one hit point x, kept while x stays the same: with several
+/// gather samples per hit the dominant links are drawn again and again, and building a
+/// spherical polygon or (theta,phi)-box sampler costs more than sampling it. Reset when x changes.
+struct HitCache {
+  static constexpr int kSlots = 16;
+  int saKey[kSlots], cbKey[kSlots];
+  SolidAngleSampler sa[kSlots];
+  CosineBoxSampler cb[kSlots];
+  double cbPsa[kSlots];
+  HitCache() { reset(); }
+  void reset() {
+    for (int i = 0; i < kSlots; ++i) saKey[i] = cbKey[i] = -1;
+  }
+};
+
+/// Shadow rays deferred by the samples of one hit: their values are added to accum when the
+/// batch is flushed (16 at a time, as one Embree packet).
+struct ShadowBatch {
+  int n = 0;
+  Vec3 o[16], d[16];
+  double tmax[16];
+  RGB value[16];
+  RGB accum{0.0};
+};
+
+/// Everything one gather sample draws on besides the point.
+struct SampleContext {
+  SampleContext(Rng& r, RayCounts& c) : rng(r), rays(c) {}
+  Rng& rng;
+  RayCounts& rays;
+  double u[2] = {0.5, 0.5};        ///< the sample's pair from the pixel's stratified set
+  int stratum = 0, strata = 1;     ///< stratifies the discrete choices over a pixel's samples
+  HitCache* cache = nullptr;       ///< optional: samplers kept across samples at the same x
+  ShadowBatch* batch = nullptr;    ///< optional: defer the shadow rays into packets
+};
+
+/// A receiving leaf's links (its own and its ancestors'), packed so that one sample touches one
+/// alias cell and one entry: the tables are read at random by every gather sample, and the link
+/// store and the elements are much larger.
+struct LinkTable {
+  struct Entry {
+    int32_t source;   // source element of the link
+    int32_t full;     // the link is proven fully visible
+    double pmf[4];    // channel 0..2 and summed-channel probabilities of choosing this entry
+  };
+  struct Cell {
+    double keep;    // Vose: keep this bin with this probability, else take alias
+    int32_t alias;
+  };
+  std::vector<Entry> entries;
+  std::vector<Cell> cells[4];  // alias tables: channels 0..2 and 3 = summed channels
+  bool empty[4] = {true, true, true, true};
+  RGB P;                       // sum_j F_j vis_j L_j^c
+  int sample(int c, double u, double& pmf) const {
+    const int n = static_cast<int>(entries.size());
+    double scaled = u * n;
+    int i = std::min(static_cast<int>(scaled), n - 1);
+    const Cell& cell = cells[c][i];
+    int j = (scaled - i) < cell.keep ? i : cell.alias;
+    pmf = entries[j].pmf[c];
+    return j;
+  }
+};
+
+/// Inverse of the bilinear map (u,v) -> u(1-v) q1 + uv q2 + (1-u)v q3 (q0 at the origin) at X,
+/// by Newton's method from the centre.
+void inverseBilinear(const glm::dvec2& q1, const glm::dvec2& q2, const glm::dvec2& q3, const glm::dvec2& X,
+                     double& u, double& v);
+
+/// Distance along the unit direction d from x to the plane of polygon p (normal np); <= 0 if
+/// the plane is not ahead.
+double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3& np);
+
+class GatherKernel {
+public:
+  /// occludedWeight: the defensive choice weight of links the solver found occluded, relative
+  /// to F*L (keeps link importance sampling unbiased if the solver's rays missed a gap).
+  GatherKernel(const RadiositySolver& s, double occludedWeight);
+  ~GatherKernel();
+
+  const RadiositySolver& solver() const { return s_; }
+  const std::vector<Element>& elements() const;
+  const RayScene& rayScene() const;
+  int patches() const;
+
+  /// The leaf's link table: built once, lazily, shared by all threads.
+  const LinkTable& table(int leaf) const;
+  uint64_t tablesBuilt() const { return tablesBuilt_; }
+  double tableBytes() const { return double(tableBytes_); }
+
+  /// Leaf element under element e that contains point y (y in e's plane).
+  int locateLeaf(int e, const Vec3& y) const;
+  /// Method A's descent: a leaf under `source` chosen by area with the uniform u0, which is
+  /// remapped to a fresh uniform on the way.
+  int areaLeaf(int source, double& u0) const;
+  /// Area of triangle (v0 v1 v2) over the element's area (quads), for uniform area sampling.
+  double firstTriangle(int e) const { return sampling_[e].firstTriangle; }
+
+  /// Sum over source's leaf descendants k of L_k * projectedSolidAngle(x -> k): the exact value
+  /// of integral_{A_source} L~ G dA_y / 1 when the source is fully visible from x.
+  RGB analyticTerm(const Vec3& x, const Vec3& n, int source) const;
+  /// The exact I(x) when every link of the leaf (and its ancestors) is fully visible.
+  RGB analyticIrradiance(const Vec3& x, int leaf) const;
+  /// L~ where the direction dir from x meets source's plane, located among its leaves; t
+  /// returns the distance (<= 0: the plane is not ahead, and the value is 0). No visibility.
+  RGB sampleTerm(const Vec3& x, int source, const Vec3& dir, double& t) const;
+
+  /// The one shadow-ray path: `value` if y (normal ny) is visible from x (normal nx), counted
+  /// in c.rays; with c.batch the ray is deferred (0 is returned, the value lands in the batch).
+  RGB shadowed(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, const RGB& value,
+               SampleContext& c) const;
+  void flushShadows(ShadowBatch& b) const;
+
+  /// One cosine-weighted hemisphere sample at p from c.u: pi * L~ at the hit (minus its
+  /// emission when minusEmission), 0 on a miss or a back face.
+  RGB cosineGather(const GatherPoint& p, SampleContext& c, bool minusEmission) const;
+
+  /// The solid-angle / cosine-box samplers of `source` as seen from x, from c.cache if any.
+  const SolidAngleSampler& solidAngleSampler(const Vec3& x, int source, SampleContext& c,
+                                             SolidAngleSampler& local) const;
+  const CosineBoxSampler& cosineBoxSampler(const Vec3& x, const Vec3& n, int source, SampleContext& c,
+                                           CosineBoxSampler& local, double& psa) const;
+
+private:
+  struct PatchFrame;
+  void buildPatchFrames();
+  void patchParams(int patch, const Vec3& y, double& a, double& b) const;
+
+  const RadiositySolver& s_;
+  double occludedWeight_;
+  mutable std::vector<std::unique_ptr<LinkTable>> tables_;
+  mutable std::unique_ptr<std::once_flag[]> tableOnce_;
+  mutable std::atomic<uint64_t> tablesBuilt_{0};
+  mutable std::atomic<uint64_t> tableBytes_{0};
+  std::vector<PatchFrame> frames_;
+  struct ElementSampling {
+    double childCdf[3] = {0.25, 0.5, 0.75};  ///< cumulative area fractions of children 0..2
+    double firstTriangle = 0.5;              ///< quads: area(v0 v1 v2) / area
+  };
+  std::vector<ElementSampling> sampling_;
+};
+
+} // namespace rg

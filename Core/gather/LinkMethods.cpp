@@ -1,0 +1,132 @@
+#include "gather/LinkMethods.h"
+#include "Error.h"
+#include "Radiosity.h"
+
+#include <cctype>
+
+namespace rg {
+
+const char* methodName(Method m) { return m == Method::A ? "A" : m == Method::B ? "B" : m == Method::C ? "C" : "D"; }
+
+Method parseMethod(const std::string& s) {
+  if (s.size() == 1) {
+    switch (std::tolower(static_cast<unsigned char>(s[0]))) {
+      case 'a': return Method::A;
+      case 'b': return Method::B;
+      case 'c': return Method::C;
+      case 'd': return Method::D;
+    }
+  }
+  throw Error("unknown method '" + s + "' (A, B, C, D)");
+}
+
+namespace {
+
+// A: a point uniform in j's area. Descend to a leaf choosing children by area (one uniform,
+// remapped at each level), then uniform in the leaf; no point location is needed. The estimate
+// is A_j L cos(theta_x) cos(theta_y) / r^2.
+LinkSample methodA(const GatherKernel& k, const GatherPoint& p, const LinkTerm& t, SampleContext& c) {
+  const auto& el = k.elements();
+  const Element& j = el[t.source];
+  LinkSample s;
+  double u0 = c.rng.uniform();
+  const int leaf = k.areaLeaf(t.source, u0);
+  double u1, u2;
+  if (t.stratified) { u1 = c.u[0]; u2 = c.u[1]; }  // the pixel's stratified pair
+  else { u1 = c.rng.uniform(); u2 = c.rng.uniform(); }  // fixed order: argument order is unspecified
+  Vec3 y = el[leaf].poly.sampleUniform(u1, u2, k.firstTriangle(leaf));
+  Vec3 d = y - p.x;
+  double r2 = glm::dot(d, d);
+  if (!(r2 > 0)) return s;
+  double r = std::sqrt(r2);
+  double cx = glm::dot(d, p.n) / r, cy = -glm::dot(d, j.normal) / r;
+  if (cx <= 0 || cy <= 0) return s;
+  s.value = el[leaf].L * (t.weight * j.area * cx * cy / r2);
+  s.y = y;
+  s.ny = j.normal;
+  s.ray = true;
+  return s;
+}
+
+// B: a direction uniform in j's solid angle; the estimate is Omega_j L cos(theta_x).
+LinkSample methodB(const GatherKernel& k, const GatherPoint& p, const LinkTerm& t, bool stratified, SampleContext& c) {
+  const Element& j = k.elements()[t.source];
+  LinkSample s;
+  SolidAngleSampler local;
+  const SolidAngleSampler& sa = k.solidAngleSampler(p.x, t.source, c, local);
+  if (!sa.valid()) return s;
+  double u1, u2;
+  if (stratified) { u1 = c.u[0]; u2 = c.u[1]; }  // the pixel's stratified pair
+  else { u1 = c.rng.uniform(); u2 = c.rng.uniform(); }
+  Vec3 d = sa.sample(u1, u2);
+  double cs = glm::dot(d, p.n);
+  if (cs <= 0) return s;
+  double dist;
+  RGB L = k.sampleTerm(p.x, t.source, d, dist);
+  if (!(dist > 0)) return s;
+  s.value = L * (t.weight * sa.solidAngle() * cs);
+  s.y = p.x + dist * d;
+  s.ny = j.normal;
+  s.ray = true;
+  return s;
+}
+
+// C: cosine-weighted in the (theta,phi) box around j, rejected until the direction hits j; an
+// accepted sample estimates the term as L * projectedSolidAngle(j). `accepted` is false when no
+// try of maxRejection hit j.
+LinkSample methodC(const GatherKernel& k, const GatherPoint& p, const LinkTerm& t, int maxRejection, SampleContext& c,
+                   bool& accepted) {
+  const Element& j = k.elements()[t.source];
+  LinkSample s;
+  CosineBoxSampler local;
+  double psa = -1;
+  const CosineBoxSampler& cb = k.cosineBoxSampler(p.x, p.n, t.source, c, local, psa);
+  accepted = true;
+  if (!cb.valid()) return s;  // j is behind x or below its horizon: the term is 0
+  accepted = false;
+  Vec3 d = cb.sampleRejection(c.rng, maxRejection, &accepted);
+  if (!accepted) return s;
+  double dist;
+  RGB L = k.sampleTerm(p.x, t.source, d, dist);
+  if (!(dist > 0)) return s;
+  s.value = L * (t.weight * (psa >= 0 ? psa : cb.polygonProjectedSolidAngle()));
+  s.y = p.x + dist * d;
+  s.ny = j.normal;
+  s.ray = true;
+  return s;
+}
+
+} // namespace
+
+LinkSample sampleLink(const GatherKernel& k, const GatherPoint& p, const LinkTerm& t, Method m, int maxRejection,
+                      SampleContext& c) {
+  switch (m) {
+    case Method::D:
+      if (t.full) {  // proven fully visible: the exact term, no ray
+        LinkSample s;
+        s.value = k.analyticTerm(p.x, p.n, t.source) * t.weight;
+        return s;
+      }
+      return methodB(k, p, t, t.stratified, c);  // D needs a fully visible link; otherwise sample it
+    case Method::A: return methodA(k, p, t, c);
+    case Method::C: {
+      bool accepted;
+      LinkSample s = methodC(k, p, t, maxRejection, c, accepted);
+      if (accepted) return s;
+      // No acceptance within maxRejection tries: an independent method-B estimate of the same
+      // term keeps the estimator unbiased.
+      return methodB(k, p, t, false, c);
+    }
+    case Method::B: break;
+  }
+  return methodB(k, p, t, t.stratified, c);
+}
+
+RGB estimateLink(const GatherKernel& k, const GatherPoint& p, const LinkTerm& t, Method m, int maxRejection,
+                 SampleContext& c) {
+  LinkSample s = sampleLink(k, p, t, m, maxRejection, c);
+  if (!s.ray) return s.value;
+  return k.shadowed(p.x, p.n, s.y, s.ny, s.value, c);
+}
+
+} // namespace rg

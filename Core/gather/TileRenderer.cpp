@@ -1,0 +1,168 @@
+#include "gather/TileRenderer.h"
+#include "Error.h"
+#include "Gather.h"
+#include "Radiosity.h"
+#include "RayScene.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace rg {
+namespace {
+// n stratified 2D points in [0,1)^2: a jittered k x k grid when n = k^2, else Latin hypercube.
+void stratified2D(int n, Rng& rng, std::vector<double>& out) {
+  out.resize(2 * size_t(n));
+  int k = static_cast<int>(std::lround(std::sqrt(double(n))));
+  if (k * k == n) {
+    for (int i = 0; i < n; ++i) {
+      out[2 * i] = (i % k + rng.uniform()) / k;
+      out[2 * i + 1] = (i / k + rng.uniform()) / k;
+    }
+    return;
+  }
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % uint32_t(i + 1)]);
+  for (int i = 0; i < n; ++i) {
+    out[2 * i] = (i + rng.uniform()) / n;
+    out[2 * i + 1] = (perm[i] + rng.uniform()) / n;
+  }
+}
+void shuffle(std::vector<int>& v, Rng& rng) {
+  for (int i = static_cast<int>(v.size()) - 1; i > 0; --i) std::swap(v[i], v[rng.next() % uint32_t(i + 1)]);
+}
+
+// Running mean and variance of one pixel's samples, per channel (Welford).
+struct PixelStats {
+  RGB mean{0.0}, m2{0.0};
+  int n = 0;
+  void add(const RGB& v) {
+    ++n;
+    RGB delta = v - mean;
+    mean += delta * (1.0 / n);
+    m2 += delta * (v - mean);
+  }
+};
+} // namespace
+
+Image renderTiles(const Gatherer& g, GatherStats& st) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const GatherOptions& opt = g.options();
+  const GatherKernel& kernel = g.kernel();
+  PinholeCamera cam(opt.camera, opt.width, opt.height);
+  Image img(opt.width, opt.height);
+  const int W = opt.width, H = opt.height, T = opt.tile, N = opt.spp, K = opt.hitSamples;
+  const int tilesX = (W + T - 1) / T, tilesY = (H + T - 1) / T;
+  std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0};
+  const RayScene& rs = kernel.rayScene();
+  const auto& el = kernel.elements();
+
+  auto renderTile = [&](int tile) {
+    const int tx = tile % tilesX, ty = tile / tilesX;
+    RayCounts rays;
+    HitCache cache;
+    std::vector<double> pix, dirs;
+    std::vector<int> order(N);
+    for (int py = ty * T; py < std::min(H, (ty + 1) * T); ++py)
+      for (int px = tx * T; px < std::min(W, (tx + 1) * T); ++px) {
+        const uint64_t pixel = uint64_t(py) * uint64_t(W) + uint64_t(px);
+        Rng rng(hashCombine(opt.seed, pixel), 0x5bd1e995u);
+        stratified2D(N, rng, pix);
+        stratified2D(N * K, rng, dirs);
+        std::iota(order.begin(), order.end(), 0);
+        shuffle(order, rng);  // decorrelate the pixel strata from the direction strata
+        PixelStats ps;
+        for (int i = 0; i < N; ++i) {
+          Vec3 d = cam.direction(px + pix[2 * i], py + pix[2 * i + 1]);
+          ++rays.camera;
+          auto h = rs.intersect(cam.eye, d);
+          RGB v(0.0);
+          if (h.prim >= 0 && glm::dot(d, el[h.prim].normal) < 0) {
+            const Element& pe = el[h.prim];
+            GatherPoint p;
+            p.x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;  // onto the plane
+            p.leaf = kernel.locateLeaf(h.prim, p.x);
+            p.n = el[p.leaf].normal;
+            SampleContext c(rng, rays);
+            if (K == 1 || g.isDisplay()) {
+              const int s = order[i];
+              c.u[0] = dirs[2 * s];
+              c.u[1] = dirs[2 * s + 1];
+              c.stratum = s;
+              c.strata = N;
+              v = g.radiance(p, c);
+            } else {
+              // K gather samples at this hit, on strata order[i]*K .. order[i]*K+K-1, sharing
+              // the samplers built for x's links; their shadow rays go to Embree 16 at a time,
+              // as packets from x.
+              cache.reset();
+              ShadowBatch batch;
+              c.cache = &cache;
+              c.batch = &batch;
+              c.strata = N * K;
+              RGB I(0.0);
+              for (int k = 0; k < K; ++k) {
+                const int s = order[i] * K + k;
+                c.u[0] = dirs[2 * s];
+                c.u[1] = dirs[2 * s + 1];
+                c.stratum = s;
+                I += g.irradiance(p, c);
+              }
+              kernel.flushShadows(batch);
+              I += batch.accum;
+              const Element& leaf = el[p.leaf];
+              v = leaf.Le + leaf.rho * I * (1.0 / (M_PI * K));
+            }
+          }
+          ps.add(v);
+        }
+        const size_t o = size_t(pixel);
+        for (int ch = 0; ch < 3; ++ch) {
+          img.rgb[3 * o + ch] = static_cast<float>(ps.mean[ch]);
+          img.stdErr[3 * o + ch] =
+              N > 1 ? static_cast<float>(std::sqrt(std::max(0.0, ps.m2[ch]) / (N - 1) / N)) : 0.f;
+        }
+        img.samples[o] = static_cast<float>(N * K);
+      }
+    nCam += rays.camera;
+    nShadow += rays.shadow;
+    nHemi += rays.hemisphere;
+  };
+
+  tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
+  const int total = tilesX * tilesY;
+  // Rows of tiles in parallel; progress is reported between rows from the calling thread.
+  for (int row = 0; row < tilesY; ++row) {
+    arena.execute([&] {
+      tbb::parallel_for(row * tilesX, (row + 1) * tilesX, [&](int t) { renderTile(t); });
+    });
+    if (opt.progress && !opt.progress(double((row + 1) * tilesX) / total)) throw Error("gather: aborted");
+  }
+
+  st.timeRender = std::chrono::duration<double>(Clock::now() - t0).count();
+  st.cameraRays = nCam;
+  st.shadowRays = nShadow;
+  st.hemisphereRays = nHemi;
+  st.samples = uint64_t(W) * uint64_t(H) * uint64_t(N) * uint64_t(K);
+  st.tablesBuilt = kernel.tablesBuilt();
+  st.tableBytes = kernel.tableBytes();
+  const double allRays = double(st.cameraRays + st.shadowRays + st.hemisphereRays);
+  st.mraysPerSec = st.timeRender > 0 ? allRays / st.timeRender * 1e-6 : 0;
+  RGB m(0.0);
+  double se = 0;
+  for (size_t i = 0; i < size_t(W) * H; ++i)
+    for (int ch = 0; ch < 3; ++ch) {
+      m[ch] += img.rgb[3 * i + ch];
+      se += img.stdErr[3 * i + ch];
+    }
+  st.mean = m * (1.0 / (double(W) * H));
+  st.meanStdErr = se / (3.0 * W * H);
+  return img;
+}
+
+} // namespace rg
