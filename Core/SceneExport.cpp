@@ -57,12 +57,17 @@ void exportScene(const std::string& dir, const PatchMesh& mesh, const std::optio
     const std::string file = "mat_" + std::to_string(m) + ".ply";
     writePly((std::filesystem::path(dir) / file).string(), byMaterial[m]);
     double area = 0;
-    for (const Patch* p : byMaterial[m]) area += p->area;
+    nlohmann::json normals = nlohmann::json::array();  // per triangle: the patch's normal
+    for (const Patch* p : byMaterial[m]) {
+      area += p->area;
+      for (int i = 1; i + 1 < p->poly.n; ++i) normals.push_back(vec(p->normal));
+    }
     j["materials"].push_back({{"name", mesh.materials[m].name},
                               {"reflectance", rgb(mesh.materials[m].reflectance)},
                               {"emission", rgb(mesh.materials[m].emission)},
                               {"patches", byMaterial[m].size()},
                               {"area", area},
+                              {"triangle_normals", normals},
                               {"ply", file}});
   }
   j["bounds"] = {{"min", vec(mesh.bounds.lo)}, {"max", vec(mesh.bounds.hi)}};

@@ -11,7 +11,8 @@ namespace rg {
 
 /// Writes DIR/scene.json and DIR/mat_<k>.ply (one per material with patches). Each triangle
 /// keeps the patch's orientation: counter-clockwise around the patch normal, which is the
-/// reflecting and emitting side. Creates DIR if needed. Throws rg::Error on failure.
+/// reflecting and emitting side; scene.json lists that normal per triangle, so a reader can
+/// check the orientation it sees. Creates DIR if needed. Throws rg::Error on failure.
 void exportScene(const std::string& dir, const PatchMesh& mesh, const std::optional<Camera>& camera);
 
 } // namespace rg

@@ -1,7 +1,8 @@
 """The study's ground truth: `radgather export` + scripts/study/mts.py must render the same scene
 as RadGather, with the same conventions. Runs in the Mitsuba venv (Testing/run-in-mitsuba-venv.sh).
 - A furnace (a closed cube, every face rho = 0.5, Le = 1) must give Le / (1 - rho) = 2.
-- Every exported triangle is hit on its front side by a ray along minus its normal.
+- Every exported triangle is hit on its front side (RadGather's patch normal, from scene.json) by
+  a ray along minus that normal, and Mitsuba sees the same normal.
 - The camera: our image of the Cornell box matches Mitsuba's, and a mirrored one does not.
 """
 import json
@@ -93,10 +94,10 @@ def test_every_triangle_is_hit_on_its_front(tmp_path, scene):
         checked = 0
         for k, m in enumerate(ex["materials"]):
             xyz, tri = read_ply(os.path.join(d, m["ply"]))
+            assert len(m["triangle_normals"]) == len(tri)
             for t, (i, j, l) in enumerate(tri):
                 p0, p1, p2 = xyz[i], xyz[j], xyz[l]
-                n = np.cross(p1 - p0, p2 - p0)
-                n /= np.linalg.norm(n)
+                n = np.asarray(m["triangle_normals"][t])  # RadGather's patch normal: its front
                 c = (p0 + p1 + p2) / 3
                 o = c + 1e-4 * diag * n
                 si = sc.ray_intersect(mts.mi.Ray3f(o.tolist(), (-n).tolist()))
