@@ -20,8 +20,8 @@ STYLE = {
     "links C": dict(color="tab:purple", marker="d"),
     "links D": dict(color="tab:green", marker="D"),
     "links B K16": dict(color="tab:pink", marker="*", ls=":"),
-    "flat": dict(color="tab:olive", marker="_", ls="none"),
-    "gouraud": dict(color="tab:cyan", marker="|", ls="none"),
+    "flat": dict(color="tab:olive", marker="P", ms=8, ls="none"),
+    "gouraud": dict(color="tab:cyan", marker="X", ms=8, ls="none"),
 }
 
 
