@@ -149,10 +149,17 @@ class Study:
 
     # ---------------------------------------------------------------- ground truth
     def reference(self, name, export):
+        # What Mitsuba renders: the triangles, the materials and the camera (not the export's
+        # annotations, such as its per-triangle normals).
         h = hashlib.sha256()
-        for fn in sorted(os.listdir(export)):
-            with open(os.path.join(export, fn), "rb") as f:
-                h.update(fn.encode() + b"\0" + f.read())
+        with open(os.path.join(export, "scene.json")) as f:
+            ex = json.load(f)
+        h.update(json.dumps({"camera": ex.get("camera"),
+                             "materials": [[m["ply"], m["reflectance"], m["emission"]] for m in ex["materials"]]},
+                            sort_keys=True).encode())
+        for m in ex["materials"]:
+            with open(os.path.join(export, m["ply"]), "rb") as f:
+                h.update(f.read())
         h.update(json.dumps({"size": self.size, "spp": self.ref_spp, "integrator": "path -1 box",
                              "mitsuba": self.mts.mi.__version__}).encode())
         key = h.hexdigest()[:16]
