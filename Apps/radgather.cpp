@@ -22,10 +22,17 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <atomic>
+#include <csignal>
 #include <unistd.h>
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+// SIGINT / SIGTERM ask the long phases to stop at their next progress report: the Core then
+// throws an Aborted error, no output file is written, and the exit status is 128 + the signal.
+std::atomic<int> gSignal{0};
+extern "C" void onSignal(int sig) { gSignal.store(sig); }
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct CommonArgs {
@@ -62,6 +69,7 @@ class ProgressLine {
 public:
   explicit ProgressLine(bool on) : on_(on), tty_(isatty(2)) {}
   bool operator()(double f, const char* phase) {
+    if (gSignal.load() != 0) return false;  // interrupted: the Core stops and throws Aborted
     if (!on_) return true;
     std::lock_guard<std::mutex> lock(m_);
     int pct = int(f * 100 + 0.5);
@@ -310,7 +318,16 @@ int main(int argc, char** argv) {
   auto* est = app.add_subcommand("estimators", "List the final gather's estimators (the registry)");
   est->add_flag("--json", estimatorsJson, "as JSON");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the parser's message and usage
+    return rg::exitStatus(rg::ErrorKind::Input);
+  }
   if (*est) {
     nlohmann::json j = nlohmann::json::array();
     for (const rg::EstimatorInfo* e : rg::estimatorRegistry()) {
@@ -322,16 +339,31 @@ int main(int argc, char** argv) {
     if (estimatorsJson) std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
   try {
     if (*solve) return runSolve(common, sa);
     if (*render) return runRender(common, ra);
     if (*exp) return runExport(exportScenePath, exportPatchSize, exportDir);
   } catch (const rg::Error& e) {
-    std::fprintf(stderr, "\nradgather: error: %s\n", e.what());
-    return 1;
+    if (e.kind() == rg::ErrorKind::Aborted) {
+      const int sig = gSignal.load();
+      std::fprintf(stderr, "\nradgather: aborted (%s): %s; no output written\n",
+                   sig == SIGTERM ? "SIGTERM" : "SIGINT", e.what());
+      return 128 + (sig ? sig : SIGINT);
+    }
+    std::fprintf(stderr, "\nradgather: %s: %s\n",
+                 e.kind() == rg::ErrorKind::Input ? "error"
+                 : e.kind() == rg::ErrorKind::IO  ? "I/O error"
+                                                  : "internal error (please report)",
+                 e.what());
+    return rg::exitStatus(e.kind());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "\nradgather: error: out of memory\n");
+    return rg::exitStatus(rg::ErrorKind::IO);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nradgather: internal error: %s\n", e.what());
-    return 3;
+    std::fprintf(stderr, "\nradgather: internal error (please report): %s\n", e.what());
+    return rg::exitStatus(rg::ErrorKind::Internal);
   }
   return 0;
 }

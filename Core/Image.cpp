@@ -125,7 +125,7 @@ void writeExr(const std::string& path, const Image& img) {
   } catch (const std::exception& e) {
     // Only remove a file this call created (not one that could not be opened).
     if (opened) std::remove(path.c_str());
-    throw Error("writeExr: cannot write " + quoted(path) + ": " + e.what());
+    throw Error("writeExr: cannot write " + quoted(path) + ": " + e.what(), ErrorKind::IO);
   }
 }
 
@@ -177,9 +177,9 @@ Image readExr(const std::string& path) {
   } catch (const Error&) {
     throw;
   } catch (const std::bad_alloc&) {
-    throw Error("readExr: out of memory reading " + quoted(path));
+    throw Error("readExr: out of memory reading " + quoted(path), ErrorKind::IO);
   } catch (const std::exception& e) {
-    throw Error("readExr: cannot read " + quoted(path) + ": " + e.what());
+    throw Error("readExr: cannot read " + quoted(path) + ": " + e.what(), ErrorKind::IO);
   }
 }
 
@@ -216,7 +216,7 @@ void writePng(const std::string& path, const Image& img, double exposure) {
                                          png_int_32(3 * img.width), nullptr);
   const std::string message = image.message;
   png_image_free(&image);
-  if (!ok) throw Error("writePng: cannot write " + quoted(path) + ": " + message);
+  if (!ok) throw Error("writePng: cannot write " + quoted(path) + ": " + message, ErrorKind::IO);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -180,7 +180,7 @@ void RadiositySolver::buildInitialLinks() {
       if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
       links_.push_back(l);
     }
-    if (!report(0.5 * double(i) / n, "initial links")) throw Error("radiosity: aborted");
+    if (!report(0.5 * double(i) / n, "initial links")) throw Error("radiosity: aborted", ErrorKind::Aborted);
   }
 }
 
@@ -272,7 +272,7 @@ void RadiositySolver::refinePass(bool& changed) {
     evaluate(pending);
     work = std::move(pending);
     if (!report(0.5 + 0.5 * std::min(1.0, double(keep.size()) / (keep.size() + work.size() + 1)), "refine"))
-      throw Error("radiosity: aborted");
+      throw Error("radiosity: aborted", ErrorKind::Aborted);
   }
   links_ = std::move(keep);
 }

@@ -29,7 +29,7 @@ RayScene::RayScene(const std::vector<Polygon>& polys) : impl_(std::make_unique<I
   offset_ = 256.0 * FLT_EPSILON * bounds_.diagonal();
 
   impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw Error("Embree: cannot create a device");
+  if (!impl_->device) throw Error("Embree: cannot create a device", ErrorKind::Internal);
   rtcSetDeviceErrorFunction(impl_->device, embreeError, nullptr);
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
@@ -42,7 +42,7 @@ RayScene::RayScene(const std::vector<Polygon>& polys) : impl_(std::make_unique<I
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), ntri * 3));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), ntri));
-  if (!vb || !ib) throw Error("Embree: cannot allocate geometry buffers");
+  if (!vb || !ib) throw Error("Embree: cannot allocate geometry buffers", ErrorKind::Internal);
   impl_->primToPoly.reserve(ntri);
   size_t t = 0;
   auto put = [&](const Vec3& a, const Vec3& b, const Vec3& c, int poly) {

@@ -1,5 +1,6 @@
 // Sampling library of the RadGather Core. See Sampling.h for the interface and references.
 #include "Sampling.h"
+#include "Error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -423,13 +424,13 @@ Vec3 SolidAngleSampler::sample(double u1, double u2) const {
 AliasTable::AliasTable(const std::vector<double>& weights) {
   const size_t n = weights.size();
   if (n > static_cast<size_t>(std::numeric_limits<int>::max()))
-    throw std::invalid_argument("AliasTable: too many weights");
+    throw Error("AliasTable: too many weights", ErrorKind::Internal);
   double wmax = 0.0;
   for (size_t i = 0; i < n; ++i) {
     double w = weights[i];
     if (!std::isfinite(w) || w < 0.0)
-      throw std::invalid_argument("AliasTable: weight " + std::to_string(i) +
-                                  " is negative or not finite");
+      throw Error("AliasTable: weight " + std::to_string(i) +
+                                  " is negative or not finite", ErrorKind::Internal);
     wmax = std::max(wmax, w);
   }
   pmf_.assign(n, 0.0);

@@ -224,7 +224,7 @@ private:
 class AliasTable {
 public:
   AliasTable() = default;
-  /// Weights must be finite and >= 0 (else std::invalid_argument). No weights, or all zero:
+  /// Weights must be finite and >= 0 (else rg::Error of kind Internal: weights come from the solution, never from the user). No weights, or all zero:
   /// empty() is true (size() still reports the number of weights).
   explicit AliasTable(const std::vector<double>& weights);
   bool empty() const { return total_ <= 0; }

@@ -25,7 +25,7 @@ void writePly(const std::string& path, const std::vector<const Patch*>& patches)
     }
   }
   std::ofstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot write " + path);
+  if (!f) throw Error("cannot write " + path, ErrorKind::IO);
   f << "ply\nformat binary_little_endian 1.0\ncomment RadGather patches, CCW around the normal\n"
     << "element vertex " << xyz.size() / 3 << "\nproperty float x\nproperty float y\nproperty float z\n"
     << "element face " << tri.size() / 3 << "\nproperty list uchar int vertex_indices\nend_header\n";
@@ -35,7 +35,7 @@ void writePly(const std::string& path, const std::vector<const Patch*>& patches)
     f.write(reinterpret_cast<const char*>(&three), 1);
     f.write(reinterpret_cast<const char*>(&tri[t]), 3 * sizeof(int32_t));
   }
-  if (!f) throw Error("cannot write " + path);
+  if (!f) throw Error("cannot write " + path, ErrorKind::IO);
 }
 
 nlohmann::json vec(const Vec3& v) { return {v.x, v.y, v.z}; }
@@ -46,7 +46,7 @@ nlohmann::json rgb(const RGB& c) { return {c.r, c.g, c.b}; }
 void exportScene(const std::string& dir, const PatchMesh& mesh, const std::optional<Camera>& camera) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw Error("cannot create directory " + dir + ": " + ec.message());
+  if (ec) throw Error("cannot create directory " + dir + ": " + ec.message(), ErrorKind::IO);
   std::vector<std::vector<const Patch*>> byMaterial(mesh.materials.size());
   for (const Patch& p : mesh.patches) byMaterial.at(size_t(p.material)).push_back(&p);
   nlohmann::json j;

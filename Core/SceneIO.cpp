@@ -49,8 +49,9 @@ std::string at(const std::string& file, int line) {
   return file + ":" + std::to_string(line) + ": ";
 }
 
-[[noreturn]] void fail(const std::string& file, int line, const std::string& msg) {
-  throw Error(at(file, line) + msg);
+[[noreturn]] void fail(const std::string& file, int line, const std::string& msg,
+                       ErrorKind kind = ErrorKind::Input) {
+  throw Error(at(file, line) + msg, kind);
 }
 
 std::string squote(std::string_view s) { return "'" + std::string(s) + "'"; }
@@ -72,13 +73,13 @@ bool isFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) &
 std::string readFile(const std::string& path, const std::string& context, const std::string& what) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
-    throw Error(context + "cannot open " + what + squote(path) + ": is a directory");
+    throw Error(context + "cannot open " + what + squote(path) + ": is a directory", ErrorKind::IO);
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) {
     const int e = errno;
     throw Error(context + "cannot open " + what + squote(path) + ": " +
-                (e ? std::strerror(e) : "unknown error"));
+                (e ? std::strerror(e) : "unknown error"), ErrorKind::IO);
   }
   std::string text;
   char buf[1 << 16];
@@ -89,7 +90,7 @@ std::string readFile(const std::string& path, const std::string& context, const 
   std::fclose(f);
   if (bad)
     throw Error(context + "cannot read " + what + squote(path) + ": " +
-                (e ? std::strerror(e) : "read error"));
+                (e ? std::strerror(e) : "read error"), ErrorKind::IO);
   return text;
 }
 
@@ -572,7 +573,8 @@ private:
 const char* const kMergedMtlName = "radgather-merged-materials";
 
 [[noreturn]] void disagree(const std::string& file, int line, const std::string& what) {
-  fail(file, line, "internal error: tinyobjloader and the RadGather pre-parser disagree (" + what + ")");
+  fail(file, line, "internal error: tinyobjloader and the RadGather pre-parser disagree (" + what + ")",
+       ErrorKind::Internal);
 }
 
 }  // namespace
@@ -647,13 +649,14 @@ Scene loadObj(const std::string& path) {
   // Cross-check the vertices (values are taken from stage 1, see the top of the file).
   if (attrib.vertices.size() != 3 * pre.vertices.size())
     throw Error(path + ": internal error: tinyobjloader read " + std::to_string(attrib.vertices.size() / 3) +
-                " vertices, the pre-parser " + std::to_string(pre.vertices.size()));
+                " vertices, the pre-parser " + std::to_string(pre.vertices.size()), ErrorKind::Internal);
   for (size_t i = 0; i < pre.vertices.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const double a = attrib.vertices[3 * i + k], b = pre.vertices[i][k];
       if (!(std::fabs(a - b) <= 1e-9 * std::fmax(std::fabs(a), std::fabs(b)) + 1e-300))
         throw Error(path + ": internal error: tinyobjloader read vertex " + std::to_string(i + 1) +
-                    " as " + fmt(a) + " instead of " + fmt(b) + " (coordinate " + std::to_string(k) + ")");
+                    " as " + fmt(a) + " instead of " + fmt(b) + " (coordinate " + std::to_string(k) + ")",
+                    ErrorKind::Internal);
     }
 
   Scene scene;
@@ -670,7 +673,7 @@ Scene loadObj(const std::string& path) {
     for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
       const int nv = mesh.num_face_vertices[f];
       if (fi >= pre.faces.size())
-        throw Error(path + ": internal error: tinyobjloader read more faces than the file has");
+        throw Error(path + ": internal error: tinyobjloader read more faces than the file has", ErrorKind::Internal);
       const PreFace& pf = pre.faces[fi];
       if (nv != pf.count) disagree(path, pf.line, "vertex count " + std::to_string(nv));
       if (offset + nv > mesh.indices.size() || f >= mesh.material_ids.size())
@@ -705,7 +708,7 @@ Scene loadObj(const std::string& path) {
   }
   if (fi != pre.faces.size())
     throw Error(path + ": internal error: tinyobjloader read " + std::to_string(fi) +
-                " faces, the file has " + std::to_string(pre.faces.size()));
+                " faces, the file has " + std::to_string(pre.faces.size()), ErrorKind::Internal);
 
   validateScene(scene);
   return scene;

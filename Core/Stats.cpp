@@ -107,7 +107,7 @@ std::string statsJson(const SolveReport& r) {
 
 void writeTextFile(const std::string& path, const std::string& text) {
   std::ofstream f(path);
-  if (!f) throw Error("cannot write '" + path + "'");
+  if (!f) throw Error("cannot write '" + path + "'", ErrorKind::IO);
   f << text;
   f.flush();
   if (!f) throw Error("error while writing '" + path + "'");

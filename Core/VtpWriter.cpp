@@ -12,7 +12,7 @@ namespace {
 
 std::ofstream openOut(const std::string& path) {
   std::ofstream f(path);
-  if (!f) throw Error("cannot write '" + path + "'");
+  if (!f) throw Error("cannot write '" + path + "'", ErrorKind::IO);
   f.precision(9);
   return f;
 }
@@ -30,7 +30,7 @@ void dataArray(std::ostream& o, const char* type, const char* name, int comps, s
 
 void finish(std::ofstream& f, const std::string& path) {
   f.flush();
-  if (!f) throw Error("error while writing '" + path + "'");
+  if (!f) throw Error("error while writing '" + path + "'", ErrorKind::IO);
 }
 } // namespace
 

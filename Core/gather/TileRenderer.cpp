@@ -141,7 +141,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     arena.execute([&] {
       tbb::parallel_for(row * tilesX, (row + 1) * tilesX, [&](int t) { renderTile(t); });
     });
-    if (opt.progress && !opt.progress(double((row + 1) * tilesX) / total)) throw Error("gather: aborted");
+    if (opt.progress && !opt.progress(double((row + 1) * tilesX) / total)) throw Error("gather: aborted", ErrorKind::Aborted);
   }
 
   st.timeRender = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -598,6 +598,17 @@ rg::Image vtkToImage(vtkImageData* in) {
   return img;
 }
 
+// ---- errors -----------------------------------------------------------------------------------
+
+void reportFailure(vtkAlgorithm* alg, const std::exception& e) {
+  const auto* re = dynamic_cast<const rg::Error*>(&e);
+  if (re && re->kind() == rg::ErrorKind::Aborted) {
+    vtkWarningWithObjectMacro(alg, << e.what());
+  } else {
+    vtkErrorWithObjectMacro(alg, << e.what());
+  }
+}
+
 // ---- progress -------------------------------------------------------------------------------
 
 Progress::Progress(vtkAlgorithm* alg, double lo, double hi)

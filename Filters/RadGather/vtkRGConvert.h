@@ -8,6 +8,7 @@
 #include "Radiosity.h"
 #include "Scene.h"
 
+#include <exception>
 #include <functional>
 #include <string>
 #include <thread>
@@ -73,6 +74,10 @@ rg::Image vtkToImage(vtkImageData* in);
 void setImageInformation(vtkInformation* info, int width, int height);
 
 // ---- progress --------------------------------------------------------------------------------
+/// Reports the failure of an algorithm's RequestData: an abort (rg::ErrorKind::Aborted, after
+/// AbortExecute) as a warning, anything else as an error. The caller empties its outputs.
+void reportFailure(vtkAlgorithm* alg, const std::exception& e);
+
 /// Progress adapter for the Core's callbacks: maps a phase's fraction into [lo, hi] of the
 /// algorithm's progress, calls UpdateProgress only from the thread that created it (the one
 /// running RequestData) and returns false once AbortExecute is set.

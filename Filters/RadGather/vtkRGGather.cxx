@@ -187,7 +187,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
   catch (const std::exception& e)
   {
     output->Initialize();
-    vtkErrorMacro(<< e.what());
+    rgvtk::reportFailure(this, e);
     return 0;
   }
   return 1;

@@ -86,7 +86,7 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
     leaves->Initialize();
     links->Initialize();
     hierarchy->Initialize();
-    vtkErrorMacro(<< e.what());
+    rgvtk::reportFailure(this, e);
     return 0;
   }
   return 1;

@@ -92,15 +92,14 @@ TEST(Cli, BadInputsFailCleanly) {
       path = writeFile("bad" + std::to_string(i) + ".obj", c.obj);
     }
     CliRun r = run("solve " + path + " --quiet --out ''");
-    EXPECT_EQ(r.code, 1) << "case " << i << ": " << r.out;
+    EXPECT_EQ(r.code, c.obj.empty() ? 2 : 1) << "case " << i << ": " << r.out;  // a missing file is I/O
     EXPECT_NE(r.out.find("error"), std::string::npos) << "case " << i << ": " << r.out;
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << "case " << i << ": " << r.out;
     ++i;
   }
-  // Bad option values are refused by the parser with a non-zero exit.
+  // Bad option values are refused by the parser: bad input, status 1.
   CliRun r = run("solve " RG_DATA_DIR "/cornell_box.obj --eps -1");
-  EXPECT_NE(r.code, 0);
-  EXPECT_LT(r.code, 128);
+  EXPECT_EQ(r.code, 1) << r.out;
 }
 
 TEST(Cli, RendersTheCornellBox) {
@@ -143,7 +142,9 @@ TEST(Cli, RenderBadOptionsFailCleanly) {
   };
   for (const auto& c : cases) {
     CliRun r = run(c.args);
-    EXPECT_EQ(r.code, 1) << c.args << "\n" << r.out;
+    const bool io = c.args.find("/nonexistent-dir/") != std::string::npos;
+    EXPECT_EQ(r.code, io ? 2 : 1) << c.args << "\n" << r.out;  // an unwritable output is I/O
+    if (io) EXPECT_NE(r.out.find("I/O error"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
   }
   // A scene without a camera needs --camera.
@@ -155,8 +156,7 @@ TEST(Cli, RenderBadOptionsFailCleanly) {
   // Parser-level errors (missing --out, bad --size) exit non-zero without a crash.
   for (const std::string& a : {"render " + scene, "render " + scene + " --out x.exr --size 8"}) {
     CliRun p = run(a);
-    EXPECT_NE(p.code, 0) << a;
-    EXPECT_LT(p.code, 128) << a;
+    EXPECT_EQ(p.code, 1) << a << "\n" << p.out;
   }
 }
 
@@ -175,4 +175,29 @@ TEST(Cli, RenderIsDeterministicAcrossThreads) {
   ASSERT_GT(a.size(), 1000u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// SIGINT and SIGTERM stop a long render at its next progress report: a message, no output
+// file, and the shell's status for the signal (128 + signal number).
+TEST(Cli, SignalAbortsCleanly) {
+  for (const char* sig : {"INT", "TERM"}) {
+    const std::string exr = rgtest::tempPath(std::string("aborted_") + sig + ".exr");
+    std::remove(exr.c_str());
+    // 16 x 4096 pixels at 4096 spp take minutes in rows of tiles of a fraction of a second (the
+    // gather checks between rows); the signal comes after the solve, during the gather.
+    const std::string cmd = std::string("sh -c '") + RG_CLI + " render " RG_DATA_DIR
+                            "/cornell_box.obj --size 16 4096 --spp 4096 --out " + exr +
+                            " 2>&1 & pid=$!; sleep 1.5; kill -" + sig + " $pid; wait $pid; echo status=$?'";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string out;
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+    pclose(p);
+    const std::string expect = std::string("status=") + (std::string(sig) == "INT" ? "130" : "143");
+    EXPECT_NE(out.find(expect), std::string::npos) << out;
+    EXPECT_NE(out.find("aborted"), std::string::npos) << out;
+    EXPECT_FALSE(std::ifstream(exr).good()) << sig;
+  }
 }

@@ -10,6 +10,7 @@
 // or (cos theta, phi) cells, over which a cos(theta) pdf integrates in closed form.
 // All random streams are fixed, so the tests are deterministic; the statistical tolerances say
 // how unlikely a failure of a correct implementation would be for a random seed.
+#include "Error.h"
 #include "Sampling.h"
 
 #include <gtest/gtest.h>
@@ -894,9 +895,9 @@ TEST(AliasTable, EdgeCases) {
   EXPECT_NEAR(tiny.pmf(0), 0.25, 1e-2);  // subnormals carry few significant bits
   EXPECT_EQ(tiny.pmf(1), 0.0);
   for (double u = 0; u < 1; u += 0.01) EXPECT_NE(tiny.sample(u), 1);
-  EXPECT_THROW(AliasTable({1.0, -1.0}), std::invalid_argument);
-  EXPECT_THROW(AliasTable({1.0, std::nan("")}), std::invalid_argument);
-  EXPECT_THROW(AliasTable({1.0, HUGE_VAL}), std::invalid_argument);
+  EXPECT_THROW(AliasTable({1.0, -1.0}), Error);
+  EXPECT_THROW(AliasTable({1.0, std::nan("")}), Error);
+  EXPECT_THROW(AliasTable({1.0, HUGE_VAL}), Error);
 }
 
 // =============================================================================================

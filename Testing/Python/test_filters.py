@@ -29,25 +29,26 @@ def field(pd, name):
 
 
 class Events:
-    """Counts StartEvent / ProgressEvent / ErrorEvent of algorithms; an ErrorEvent observer
-    also keeps VTK from printing the expected errors."""
+    """Counts StartEvent / ProgressEvent / ErrorEvent / WarningEvent of algorithms; the
+    observers also keep VTK from printing the expected errors and warnings."""
 
     def __init__(self, *algs):
-        self.starts, self.progress, self.errors = {}, {}, {}
+        self.starts, self.progress, self.errors, self.warnings = {}, {}, {}, {}
         for a in algs:
             n = a.GetClassName()
-            self.starts[n], self.progress[n], self.errors[n] = 0, [], []
+            self.starts[n], self.progress[n], self.errors[n], self.warnings[n] = 0, [], [], []
             a.AddObserver(vtkCommand.StartEvent, lambda o, e, n=n: self._start(n))
             a.AddObserver(vtkCommand.ProgressEvent,
                           lambda o, e, n=n: self.progress[n].append(o.GetProgress()))
-            a.AddObserver(vtkCommand.ErrorEvent, self._error(n))
+            a.AddObserver(vtkCommand.ErrorEvent, self._error(self.errors[n]))
+            a.AddObserver(vtkCommand.WarningEvent, self._error(self.warnings[n]))
 
     def _start(self, n):
         self.starts[n] += 1
 
-    def _error(self, n):
+    def _error(self, into):
         def f(obj, ev, data):
-            self.errors[n].append(data)
+            into.append(data)
         f.CallDataType = 13  # VTK_STRING: receive the message
         return f
 
@@ -349,8 +350,10 @@ def test_abort(which):
             obj.SetAbortExecute(1)
     alg.AddObserver(vtkCommand.ProgressEvent, stop)
     alg.Update()
-    errs = ev.errors[alg.GetClassName()]
-    assert any("aborted" in e for e in errs), errs
+    # An abort is the user's wish, not a failure: a warning, no error.
+    warns, errs = ev.warnings[alg.GetClassName()], ev.errors[alg.GetClassName()]
+    assert any("aborted" in w for w in warns), (warns, errs)
+    assert not any("aborted" in e for e in errs), errs
     out = alg.GetOutputDataObject(0)
     assert out.GetNumberOfPoints() == 0
     pr = ev.progress[alg.GetClassName()]
