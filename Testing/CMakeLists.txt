@@ -28,6 +28,12 @@ foreach(t IN ITEMS mitsuba quick)
     TIMEOUT 900)
 endforeach()
 
+# The README's shell examples, run as written in a fresh shell (the demo, the Python example).
+add_test(NAME Readme.examples
+  COMMAND ${RG_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_readme.py)
+set_tests_properties(Readme.examples PROPERTIES
+  ENVIRONMENT "RG_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 1200 RESOURCE_LOCK source_out)
+
 if(RADGATHER_BUILD_FILTERS)
   add_subdirectory(Filters)
 endif()
