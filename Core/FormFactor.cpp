@@ -17,7 +17,7 @@ const GL& gaussLegendre(int n) {
   static bool init = [] {
     for (int m = 1; m <= 8; ++m) {
       for (int i = 0; i < m; ++i) {
-        double z = std::cos(M_PI * (i + 0.75) / (m + 0.5)), pp = 0;
+        double z = std::cos(kPi * (i + 0.75) / (m + 0.5)), pp = 0;
         for (int it = 0; it < 100; ++it) {
           double p1 = 1, p2 = 0;
           for (int j = 1; j <= m; ++j) {

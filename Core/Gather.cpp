@@ -34,7 +34,7 @@ PinholeCamera::PinholeCamera(const Camera& c, int w, int h) : width(w), height(h
   if (!(glm::length(r) > 1e-12)) throw Error("camera up vector is parallel to the view direction");
   right = glm::normalize(r);
   up = glm::cross(right, forward);
-  tanHalf = std::tan(0.5 * c.fovyDeg * M_PI / 180.0);
+  tanHalf = std::tan(0.5 * c.fovyDeg * kPi / 180.0);
   aspect = double(w) / double(h);
 }
 
@@ -76,7 +76,7 @@ RGB Gatherer::radiance(const GatherPoint& p, SampleContext& c) const {
   if (display_) return display_->radiance(p);
   const Element& e = s_.elements()[p.leaf];
   RGB I = estimator_->irradiance(p, c);
-  return e.Le + e.rho * I * (1.0 / M_PI);
+  return e.Le + e.rho * I * (1.0 / kPi);
 }
 
 Image Gatherer::render() { return renderTiles(*this, stats_); }

@@ -11,6 +11,10 @@ namespace rg {
 
 using Vec3 = glm::dvec3;
 
+/// pi, the one definition of the Core (the same double as M_PI).
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kTwoPi = 2.0 * kPi;
+
 /// RGB triple (radiance, radiosity, reflectance...), double precision.
 struct RGB {
   double r = 0, g = 0, b = 0;

@@ -71,8 +71,8 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
     e.L = m.emission;
     elements_.push_back(e);
     totalArea += p.area;
-    stats_.emittedPower += M_PI * m.emission.sum() * p.area;
-    threshold_ += M_PI * m.emission.maxc() * p.area;
+    stats_.emittedPower += kPi * m.emission.sum() * p.area;
+    threshold_ += kPi * m.emission.maxc() * p.area;
   }
   stats_.hasEmitter = stats_.emittedPower > 0;
   stats_.patches = static_cast<int>(mesh.patches.size());
@@ -247,7 +247,7 @@ void RadiositySolver::refinePass(bool& changed) {
       const Element& s = elements_[l.source];
       const double dF = opt_.oracle == RadiosityOptions::Oracle::BFA || l.cls != VisClass::Full
                             ? l.F : double(l.Fspread);
-      const double oracle = M_PI * s.L.maxc() * dF * r.area;
+      const double oracle = kPi * s.L.maxc() * dF * r.area;
       int split = -1;
       if (oracle > threshold_) {
         const bool rOk = r.area * 0.25 >= minArea_, sOk = s.area * 0.25 >= minArea_;
@@ -314,7 +314,7 @@ double RadiositySolver::sweep() {
   });
   tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0)); });
   double P = 0;
-  for (int p = 0; p < stats_.patches; ++p) P += M_PI * elements_[p].L.sum() * elements_[p].area;
+  for (int p = 0; p < stats_.patches; ++p) P += kPi * elements_[p].L.sum() * elements_[p].area;
   double rel = P > 0 ? std::abs(P - stats_.totalPower) / P : 0.0;
   stats_.totalPower = P;
   return rel;

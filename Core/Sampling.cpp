@@ -12,8 +12,6 @@ namespace rg {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kOneMinusEpsilon = 0x1.fffffffffffffp-1;  // largest double below 1
 
 /// Clamp a random input into [0,1); NaN maps to 0.

@@ -67,7 +67,7 @@ void writeElementsVtp(const std::string& path, const RadiositySolver& s) {
   f << "      </Polys>\n      <CellData Scalars=\"Radiosity\">\n";
   const size_t n = leaves.size();
   auto E = [&](size_t i) -> const Element& { return el[leaves[i]]; };
-  dataArray(f, "Float64", "Radiosity", 3, n, [&](size_t i, int c) { return M_PI * E(i).L[c]; });
+  dataArray(f, "Float64", "Radiosity", 3, n, [&](size_t i, int c) { return kPi * E(i).L[c]; });
   dataArray(f, "Float64", "Radiance", 3, n, [&](size_t i, int c) { return E(i).L[c]; });
   dataArray(f, "Float64", "Reflectance", 3, n, [&](size_t i, int c) { return E(i).rho[c]; });
   dataArray(f, "Float64", "Emission", 3, n, [&](size_t i, int c) { return E(i).Le[c]; });

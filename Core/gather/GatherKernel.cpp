@@ -260,7 +260,7 @@ RGB GatherKernel::cosineGather(const GatherPoint& p, SampleContext& c, bool minu
   if (glm::dot(d, hp.normal) >= 0) return RGB(0.0);  // back side: one-sided surfaces
   const Element& q = el[locateLeaf(h.prim, h.p)];
   RGB L = minusEmission ? q.L - q.Le : q.L;
-  return L * M_PI;  // pdf cos/pi: the estimate of integral L cos dw is pi L
+  return L * kPi;  // pdf cos/pi: the estimate of integral L cos dw is pi L
 }
 
 const SolidAngleSampler& GatherKernel::solidAngleSampler(const Vec3& x, int source, SampleContext& c,

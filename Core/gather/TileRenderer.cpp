@@ -116,7 +116,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
               kernel.flushShadows(batch);
               I += batch.accum;
               const Element& leaf = el[p.leaf];
-              v = leaf.Le + leaf.rho * I * (1.0 / (M_PI * K));
+              v = leaf.Le + leaf.rho * I * (1.0 / (kPi * K));
             }
           }
           ps.add(v);

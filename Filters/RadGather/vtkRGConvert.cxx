@@ -329,7 +329,7 @@ void leavesToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   auto pid = ints("PatchId", n), lev = ints("Level", n), eid = ints("ElementId", n);
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Element& e = el[leaves[i]];
-    setRGB(B, i, e.L * M_PI);
+    setRGB(B, i, e.L * rg::kPi);
     setRGB(L, i, e.L);
     setRGB(rho, i, e.rho);
     setRGB(le, i, e.Le);
@@ -418,7 +418,7 @@ void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
     setRGB(le, i, e.Le);
     setRGB(L, i, e.L);
     setRGB(Lin, i, e.Lin);
-    setRGB(B, i, e.L * M_PI);
+    setRGB(B, i, e.L * rg::kPi);
   }
   vtkCellData* cd = out->GetCellData();
   for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{eid, par, fc, lev, pid, area, rho, le, L, Lin, B})

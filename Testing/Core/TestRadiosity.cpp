@@ -211,8 +211,8 @@ TEST(Radiosity, ConvergenceAndEnergyBalance) {
     for (int p = static_cast<int>(e); p >= 0; p = el[p].parent) in += el[p].Lin;
     // Push-pull identity at a leaf: L = Le + rho * (gathered irradiance / pi), exactly.
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(el[e].L[c], el[e].Le[c] + el[e].rho[c] * in[c], 1e-12);
-    absorbed += (RGB(1.0) - el[e].rho) * in * (M_PI * el[e].area);
-    emitted += el[e].Le * (M_PI * el[e].area);
+    absorbed += (RGB(1.0) - el[e].rho) * in * (kPi * el[e].area);
+    emitted += el[e].Le * (kPi * el[e].area);
   }
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(absorbed[c], emitted[c], 1e-2 * emitted[c]);
 

@@ -26,7 +26,6 @@ using namespace rg;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kAlpha = 1e-3;
 constexpr int kNumChi2Tests = 13;  // keep equal to the number of expectChi2() calls below
 
