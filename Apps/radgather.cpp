@@ -182,51 +182,9 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   if (!a.elements.empty()) rg::writeElementsVtp(a.elements, *s.solver);
   s.rep.timeWrite = since(t);
 
-  const rg::GatherStats& gs = g.stats();
-  std::cout << rg::summaryText(s.rep);
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "  gather    %s%s%s%s, %dx%d, %d spp x %d per hit: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
-                " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
-                "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
-                "  wrote     %s%s%s\n",
-                go.estimator.c_str(),
-                g.estimator().usesMethod ? " method " : "",
-                g.estimator().usesMethod ? rg::methodName(go.method) : "",
-                g.estimator().usesColour
-                    ? (go.colour == rg::ColourMode::Sum ? " colour sum" : " colour balance") : "",
-                go.width, go.height, go.spp, go.hitSamples, gs.timeRender, gs.mraysPerSec,
-                (unsigned long long)gs.cameraRays, (unsigned long long)gs.shadowRays,
-                (unsigned long long)gs.hemisphereRays, gs.raysPerSample(),
-                (unsigned long long)gs.tablesBuilt, gs.tableBytes / 1048576.0, gs.mean.r, gs.mean.g,
-                gs.mean.b, gs.meanStdErr, a.out.c_str(), png == "none" ? "" : ", ",
-                png == "none" ? "" : png.c_str());
-  std::cout << buf;
-  if (!a.stats.empty()) {
-    nlohmann::json j = nlohmann::json::parse(rg::statsJson(s.rep));
-    j["gather"] = {{"estimator", go.estimator},
-                   {"method", rg::methodName(go.method)},
-                   {"colour", rg::colourName(go.colour)},
-                   {"width", go.width},
-                   {"height", go.height},
-                   {"spp", go.spp},
-                   {"hit_samples", go.hitSamples},
-                   {"max_rejection", go.maxRejection},
-                   {"nee_sum_limit", go.neeSumLimit},
-                   {"occluded_weight", go.occludedWeight},
-                   {"seed", go.seed},
-                   {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
-                   {"rays_per_sample", gs.raysPerSample()},
-                   {"mrays_per_s", gs.mraysPerSec},
-                   {"tables_built", gs.tablesBuilt},
-                   {"table_bytes", gs.tableBytes},
-                   {"mean_radiance", {gs.mean.r, gs.mean.g, gs.mean.b}},
-                   {"mean_std_error", gs.meanStdErr}};
-    j["time_s"]["render"] = gs.timeRender;
-    j["files"]["image"] = a.out;
-    j["files"]["png"] = png;
-    rg::writeTextFile(a.stats, j.dump(2) + "\n");
-  }
+  rg::GatherReport gr{&g.options(), &g.stats(), &g.estimator(), a.out, png};
+  std::cout << rg::summaryText(s.rep) << rg::gatherSummaryText(gr);
+  if (!a.stats.empty()) rg::writeTextFile(a.stats, rg::renderStatsJson(s.rep, gr));
   return 0;
 }
 

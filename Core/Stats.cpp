@@ -1,6 +1,8 @@
 #include "Stats.h"
 #include "Error.h"
+#include "Gather.h"
 #include "Meshing.h"
+#include "gather/Estimator.h"
 #include "Radiosity.h"
 
 #include <nlohmann/json.hpp>
@@ -110,7 +112,55 @@ void writeTextFile(const std::string& path, const std::string& text) {
   if (!f) throw Error("cannot write '" + path + "'", ErrorKind::IO);
   f << text;
   f.flush();
-  if (!f) throw Error("error while writing '" + path + "'");
+  if (!f) throw Error("error while writing '" + path + "'", ErrorKind::IO);
+}
+
+std::string gatherSummaryText(const GatherReport& g) {
+  const GatherOptions& go = *g.options;
+  const GatherStats& gs = *g.stats;
+  const EstimatorInfo& e = *g.estimator;
+  const bool png = g.pngFile != "none";
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "  gather    %s%s%s%s, %dx%d, %d spp x %d per hit: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
+                " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
+                "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
+                "  wrote     %s%s%s\n",
+                go.estimator.c_str(), e.usesMethod ? " method " : "", e.usesMethod ? methodName(go.method) : "",
+                e.usesColour ? (go.colour == ColourMode::Sum ? " colour sum" : " colour balance") : "", go.width,
+                go.height, go.spp, go.hitSamples, gs.timeRender, gs.mraysPerSec, (unsigned long long)gs.cameraRays,
+                (unsigned long long)gs.shadowRays, (unsigned long long)gs.hemisphereRays, gs.raysPerSample(),
+                (unsigned long long)gs.tablesBuilt, gs.tableBytes / 1048576.0, gs.mean.r, gs.mean.g, gs.mean.b,
+                gs.meanStdErr, g.imageFile.c_str(), png ? ", " : "", png ? g.pngFile.c_str() : "");
+  return buf;
+}
+
+std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
+  const GatherOptions& go = *g.options;
+  const GatherStats& gs = *g.stats;
+  nlohmann::json j = nlohmann::json::parse(statsJson(r));
+  j["gather"] = {{"estimator", go.estimator},
+                 {"method", methodName(go.method)},
+                 {"colour", colourName(go.colour)},
+                 {"width", go.width},
+                 {"height", go.height},
+                 {"spp", go.spp},
+                 {"hit_samples", go.hitSamples},
+                 {"max_rejection", go.maxRejection},
+                 {"nee_sum_limit", go.neeSumLimit},
+                 {"occluded_weight", go.occludedWeight},
+                 {"seed", go.seed},
+                 {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
+                 {"rays_per_sample", gs.raysPerSample()},
+                 {"mrays_per_s", gs.mraysPerSec},
+                 {"tables_built", gs.tablesBuilt},
+                 {"table_bytes", gs.tableBytes},
+                 {"mean_radiance", {gs.mean.r, gs.mean.g, gs.mean.b}},
+                 {"mean_std_error", gs.meanStdErr}};
+  j["time_s"]["render"] = gs.timeRender;
+  j["files"]["image"] = g.imageFile;
+  j["files"]["png"] = g.pngFile;
+  return j.dump(2) + "\n";
 }
 
 } // namespace rg
