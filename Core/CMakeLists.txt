@@ -28,6 +28,6 @@ add_library(RadGatherCore STATIC ${RG_CORE_SOURCES})
 target_include_directories(RadGatherCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(RadGatherCore
   PUBLIC glm::glm TBB::tbb Threads::Threads
-  PRIVATE embree CGAL::CGAL tinyobjloader::tinyobjloader_double nlohmann_json::nlohmann_json
+  PRIVATE embree CGAL::CGAL nlohmann_json::nlohmann_json
           OpenEXR::OpenEXR PNG::PNG)
 target_compile_options(RadGatherCore PRIVATE -Wall -Wextra -Wno-unused-parameter)

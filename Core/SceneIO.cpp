@@ -1,29 +1,14 @@
-// OBJ/MTL scene loading for RadGather.
+// OBJ/MTL scene loading for RadGather, in one strict pass: every line of the OBJ and of every
+// MTL it references is checked, and any problem is reported as "file:line: message" (a
+// malformed number, "nan", an unknown keyword or material is an error, not a silent 0 or a
+// default). The same pass resolves the face indices (relative and forward references), reads
+// the camera comment and the materials, and the Scene is built from it directly.
 //
-// Loading is done in two stages:
-//  1. A strict line-by-line pre-validation of the OBJ and of every MTL it references.
-//     tinyobjloader is lenient (a malformed number silently becomes 0, "nan" becomes 0,
-//     an unknown keyword is skipped, an unknown material becomes "no material"), so every
-//     line is checked here first and any problem is reported as "file:line: message".
-//     This pass also resolves the face indices, reads the camera comment and produces a
-//     normalised copy of the text (comments stripped, tokens single-space separated,
-//     all material libraries merged into one) for stage 2.
-//  2. tinyobjloader (double build, triangulate = false) parses the normalised text and
-//     provides the polygons, their vertex indices and their material assignment. Its
-//     result is cross-checked face by face against stage 1.
-//
-// Numbers are taken from the stage-1 parse (std::from_chars, correctly rounded and
-// locale-independent) rather than from tinyobjloader, whose own float parser is not
-// correctly rounded ("0.73" becomes 0.7300000000000001): a reflectance written as 0.73
-// in the MTL is exactly the double 0.73 in the Scene.
+// Numbers are parsed with std::from_chars (correctly rounded, locale-independent): a
+// reflectance written as 0.73 in the MTL is exactly the double 0.73 in the Scene.
 
 #include "Scene.h"
 #include "Error.h"
-
-#ifndef TINYOBJLOADER_USE_DOUBLE
-#define TINYOBJLOADER_USE_DOUBLE
-#endif
-#include <tiny_obj_loader.h>
 
 #include <charconv>
 #include <cerrno>
@@ -173,17 +158,6 @@ double number(const std::string& file, int line, std::string_view tok, const cha
   return x;
 }
 
-/// Appends "kw toks[1] ... toks[end-1]\n" to `out` (the normalised text for tinyobjloader).
-void appendLine(std::string& out, std::string_view kw, const std::vector<std::string_view>& toks,
-                size_t end = std::string_view::npos) {
-  out.append(kw);
-  for (size_t i = 1; i < toks.size() && i < end; ++i) {
-    out.push_back(' ');
-    out.append(toks[i]);
-  }
-  out.push_back('\n');
-}
-
 // ---------------------------------------------------------------------------------------
 // MTL pre-validation
 
@@ -199,7 +173,6 @@ struct MtlMaterial {
 struct MtlSet {
   std::vector<MtlMaterial> materials;
   std::map<std::string, int, std::less<>> byName;
-  std::string normalized;  ///< all MTL files, normalised and concatenated, for tinyobjloader
 };
 
 const char* channelName(int i) { return i == 0 ? "r" : (i == 1 ? "g" : "b"); }
@@ -276,7 +249,6 @@ void parseMtl(const std::string& file, std::string_view text, MtlSet& set) {
     }
     // Every other MTL statement (Ns, Ka, Ks, d, Tr, illum, Ni, map_*, ...) is accepted
     // and ignored: RadGather materials are purely diffuse.
-    appendLine(set.normalized, kw, toks);
   });
 
   for (size_t i = firstNew; i < set.materials.size(); ++i) {
@@ -384,7 +356,6 @@ struct ObjPre {
   std::optional<Camera> camera;
   MtlSet mtl;
   std::vector<std::string> mtlFiles;  ///< resolved paths already loaded
-  std::string normalized;             ///< OBJ text for tinyobjloader (without mtllib)
   long counts[3] = {0, 0, 0};         ///< v, vt, vn defined so far
 };
 
@@ -447,7 +418,6 @@ void loadMtllib(const std::string& objFile, int line, std::string_view name, Obj
 void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre) {
   std::vector<std::string_view> toks;
   int currentMtl = -1;
-  pre.normalized.reserve(text.size());
 
   forEachLine(text, [&](int line, std::string_view raw) {
     const size_t s = raw.find_first_not_of(" \t\r\v\f");
@@ -486,23 +456,19 @@ void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre)
       if (pre.counts[0] == INT_MAX) fail(file, line, "too many vertices");
       pre.vertices.push_back(p);
       ++pre.counts[0];
-      // Only the position goes to tinyobjloader; colours are not used by RadGather.
-      appendLine(pre.normalized, kw, toks, 4);
+      // Colours are checked and not used by RadGather.
     } else if (kw == "vn") {
       numbers(3, 3, "normal component", "3 numbers");
       ++pre.counts[2];
-      appendLine(pre.normalized, kw, toks);
     } else if (kw == "vt") {
       numbers(1, 3, "texture coordinate", "1 to 3 numbers");
       ++pre.counts[1];
-      appendLine(pre.normalized, kw, toks);
     } else if (kw == "vp") {
       numbers(1, 3, "parameter value", "1 to 3 numbers");  // not used, not passed on
     } else if (kw == "f") {
       if (n < 3)
         fail(file, line, "face needs at least 3 vertices, got " + std::to_string(n));
-      if (n > 255)  // tinyobjloader stores the vertex count of a face in an unsigned char
-        fail(file, line, "face has " + std::to_string(n) + " vertices; at most 255 are supported");
+      if (n > size_t(INT_MAX) - pre.indices.size()) fail(file, line, "too many face vertices");
       PreFace f;
       f.line = line;
       f.first = pre.indices.size();
@@ -510,14 +476,13 @@ void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre)
       f.usemtl = currentMtl;
       for (size_t i = 1; i <= n; ++i) pre.indices.push_back(parseVertexRef(file, line, toks[i], pre));
       pre.faces.push_back(f);
-      appendLine(pre.normalized, kw, toks);
     } else if (kw == "l" || kw == "p") {
       // Lines and points carry no area: checked, not passed on.
       if (n < (kw == "l" ? 2u : 1u))
         fail(file, line, kw == "l" ? "l needs at least 2 vertices" : "p needs at least 1 vertex");
       for (size_t i = 1; i <= n; ++i) parseVertexRef(file, line, toks[i], pre);
     } else if (kw == "o" || kw == "g") {
-      appendLine(pre.normalized, kw, toks);
+      // object and group names: accepted, not used
     } else if (kw == "s") {
       if (n != 1) fail(file, line, "s needs 1 value (a smoothing group number or 'off')");
     } else if (kw == "usemtl") {
@@ -526,7 +491,6 @@ void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre)
                                 : "material names must not contain whitespace");
       currentMtl = static_cast<int>(pre.usemtls.size());
       pre.usemtls.push_back({std::string(toks[1]), line});
-      appendLine(pre.normalized, kw, toks);
     } else if (kw == "mtllib") {
       if (n == 0) fail(file, line, "mtllib without a file name");
       for (size_t i = 1; i <= n; ++i) loadMtllib(file, line, toks[i], pre);
@@ -549,32 +513,6 @@ void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre)
                                                    : "any material library") + ")");
 
   if (pre.faces.empty()) throw Error(file + ": empty scene: no faces");
-}
-
-// ---------------------------------------------------------------------------------------
-// tinyobjloader stage
-
-/// Hands tinyobjloader all material libraries of the OBJ, already read and validated,
-/// as one library.
-class MergedMaterialReader : public tinyobj::MaterialReader {
-public:
-  explicit MergedMaterialReader(const std::string& text) : text_(text) {}
-  bool operator()(const std::string&, std::vector<tinyobj::material_t>* materials,
-                  std::map<std::string, int>* matMap, std::string* warn, std::string* err) override {
-    std::istringstream in(text_);
-    tinyobj::LoadMtl(matMap, materials, &in, warn, err);
-    return true;
-  }
-
-private:
-  const std::string& text_;
-};
-
-const char* const kMergedMtlName = "radgather-merged-materials";
-
-[[noreturn]] void disagree(const std::string& file, int line, const std::string& what) {
-  fail(file, line, "internal error: tinyobjloader and the RadGather pre-parser disagree (" + what + ")",
-       ErrorKind::Internal);
 }
 
 }  // namespace
@@ -628,87 +566,32 @@ void validateScene(const Scene& scene) {
 Scene loadObj(const std::string& path) {
   const std::string text = readFile(path, "", "");
 
-  // Stage 1: strict pre-validation.
   ObjPre pre;
   preValidateObj(path, text, pre);
 
-  // Stage 2: tinyobjloader on the normalised text.
-  std::string objText;
-  if (!pre.mtlFiles.empty()) objText = std::string("mtllib ") + kMergedMtlName + "\n";
-  objText += pre.normalized;
-  std::istringstream objStream(objText);
-  MergedMaterialReader reader(pre.mtl.normalized);
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> tmats;
-  std::string warn, err;
-  if (!tinyobj::LoadObj(&attrib, &shapes, &tmats, &warn, &err, &objStream, &reader,
-                        /*triangulate=*/false, /*default_vcols_fallback=*/false))
-    throw Error(path + ": tinyobjloader failed: " + err);
-
-  // Cross-check the vertices (values are taken from stage 1, see the top of the file).
-  if (attrib.vertices.size() != 3 * pre.vertices.size())
-    throw Error(path + ": internal error: tinyobjloader read " + std::to_string(attrib.vertices.size() / 3) +
-                " vertices, the pre-parser " + std::to_string(pre.vertices.size()), ErrorKind::Internal);
-  for (size_t i = 0; i < pre.vertices.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const double a = attrib.vertices[3 * i + k], b = pre.vertices[i][k];
-      if (!(std::fabs(a - b) <= 1e-9 * std::fmax(std::fabs(a), std::fabs(b)) + 1e-300))
-        throw Error(path + ": internal error: tinyobjloader read vertex " + std::to_string(i + 1) +
-                    " as " + fmt(a) + " instead of " + fmt(b) + " (coordinate " + std::to_string(k) + ")",
-                    ErrorKind::Internal);
-    }
-
   Scene scene;
   scene.source = path;
-  scene.vertices = pre.vertices;
+  scene.vertices = std::move(pre.vertices);
   scene.camera = pre.camera;
   for (const MtlMaterial& m : pre.mtl.materials) scene.materials.push_back({m.name, m.kd, m.ke});
-  int defaultMaterial = -1;
-
-  size_t fi = 0;
-  for (const tinyobj::shape_t& shape : shapes) {
-    const tinyobj::mesh_t& mesh = shape.mesh;
-    size_t offset = 0;
-    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
-      const int nv = mesh.num_face_vertices[f];
-      if (fi >= pre.faces.size())
-        throw Error(path + ": internal error: tinyobjloader read more faces than the file has", ErrorKind::Internal);
-      const PreFace& pf = pre.faces[fi];
-      if (nv != pf.count) disagree(path, pf.line, "vertex count " + std::to_string(nv));
-      if (offset + nv > mesh.indices.size() || f >= mesh.material_ids.size())
-        disagree(path, pf.line, "truncated mesh");
-      Face face;
-      face.sourceLine = pf.line;
-      face.vertices.resize(nv);
-      for (int k = 0; k < nv; ++k) {
-        const int v = mesh.indices[offset + k].vertex_index;
-        if (v != pre.indices[pf.first + k]) disagree(path, pf.line, "vertex index");
-        face.vertices[k] = v;
+  int defaultMaterial = -1;  // faces before any usemtl
+  scene.faces.reserve(pre.faces.size());
+  for (const PreFace& pf : pre.faces) {
+    Face face;
+    face.sourceLine = pf.line;
+    face.vertices.assign(pre.indices.begin() + std::ptrdiff_t(pf.first),
+                         pre.indices.begin() + std::ptrdiff_t(pf.first) + pf.count);
+    if (pf.usemtl >= 0) {
+      face.material = pre.mtl.byName.find(pre.usemtls[pf.usemtl].name)->second;
+    } else {
+      if (defaultMaterial < 0) {
+        defaultMaterial = static_cast<int>(scene.materials.size());
+        scene.materials.push_back({"default", RGB(0.73), RGB(0.0)});
       }
-      const int tid = mesh.material_ids[f];
-      const std::string tname =
-          tid >= 0 && static_cast<size_t>(tid) < tmats.size() ? tmats[tid].name : std::string();
-      const std::string* mine = pf.usemtl >= 0 ? &pre.usemtls[pf.usemtl].name : nullptr;
-      if ((mine ? *mine : std::string()) != tname || (mine && tid < 0))
-        disagree(path, pf.line, "material " + squote(tname));
-      if (mine) {
-        face.material = pre.mtl.byName.find(*mine)->second;
-      } else {
-        if (defaultMaterial < 0) {
-          defaultMaterial = static_cast<int>(scene.materials.size());
-          scene.materials.push_back({"default", RGB(0.73), RGB(0.0)});
-        }
-        face.material = defaultMaterial;
-      }
-      scene.faces.push_back(std::move(face));
-      offset += nv;
-      ++fi;
+      face.material = defaultMaterial;
     }
+    scene.faces.push_back(std::move(face));
   }
-  if (fi != pre.faces.size())
-    throw Error(path + ": internal error: tinyobjloader read " + std::to_string(fi) +
-                " faces, the file has " + std::to_string(pre.faces.size()), ErrorKind::Internal);
 
   validateScene(scene);
   return scene;

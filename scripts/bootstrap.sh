@@ -9,7 +9,7 @@ PKGS=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libembree-dev libtbb-dev
   libopenexr-dev libimath-dev
-  libglm-dev libtinyobjloader-dev libcli11-dev nlohmann-json3-dev
+  libglm-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libpng-dev zlib1g-dev
   paraview-dev python3-paraview paraview

@@ -1,5 +1,6 @@
 // Tests of rg::loadObj / rg::validateScene: the Cornell box data set, the OBJ features
 // RadGather relies on, and one test per class of bad input (each checking the message).
+#include "Meshing.h"
 #include "Scene.h"
 #include "Error.h"
 #include "TestScenes.h"
@@ -498,3 +499,30 @@ TEST(ValidateScene, OtherRules) {
 }
 
 }  // namespace
+
+// A face of any vertex count is read (the OBJ is parsed once, by the strict parser; there is no
+// 255-vertex limit) and meshed: a regular 2000-gon of circumradius r keeps its exact area
+// (n/2) r^2 sin(2 pi / n) through the constrained Delaunay triangulation.
+TEST(SceneIO, PolygonWithThousandsOfVertices) {
+  TempDir d;
+  const int n = 2000;
+  const double r = 2.5;
+  std::string obj = "# radgather-camera eye 0 0 5 target 0 0 0 up 0 1 0 fovy 60\n";
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * rg::kPi * i / n;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "v %.17g %.17g 0\n", r * std::cos(a), r * std::sin(a));
+    obj += buf;
+  }
+  obj += "f";
+  for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i);
+  obj += "\n";
+  rg::Scene s = rg::loadObj(d.write("disc.obj", obj));
+  ASSERT_EQ(s.faces.size(), 1u);
+  EXPECT_EQ(s.faces[0].vertices.size(), size_t(n));
+  rg::PatchMesh m = rg::meshScene(s);
+  const double exact = 0.5 * n * r * r * std::sin(2 * rg::kPi / n);
+  EXPECT_NEAR(m.totalArea(), exact, 1e-12 * exact);
+  EXPECT_EQ(m.report.droppedDegenerate + m.report.droppedSelfIntersecting, 0);
+  EXPECT_GE(m.patches.size(), size_t(n - 2) / 2);  // triangles and merged quads
+}
