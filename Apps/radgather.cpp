@@ -2,14 +2,14 @@
 //   radgather solve  SCENE [--eps E] [--out elements.vtp] [--stats stats.json] ...
 //   radgather render SCENE [--estimator links] [--method B] [--spp N] --out image.exr ...
 #include "Error.h"
-#include "Gather.h"
-#include "Image.h"
-#include "Meshing.h"
-#include "Radiosity.h"
-#include "Scene.h"
-#include "SceneExport.h"
-#include "Stats.h"
-#include "VtpWriter.h"
+#include "gather/Gather.h"
+#include "io/Image.h"
+#include "scene/Meshing.h"
+#include "radiosity/Radiosity.h"
+#include "scene/Scene.h"
+#include "scene/SceneExport.h"
+#include "io/Stats.h"
+#include "io/VtpWriter.h"
 #include "gather/Estimator.h"
 
 #include <CLI/CLI.hpp>

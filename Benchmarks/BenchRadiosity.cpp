@@ -1,11 +1,11 @@
 // Benchmarks of the radiosity phase (Google Benchmark). Run:
 //   build/bin/RadGatherBenchmarks --benchmark_counters_tabular=true
 // Ratios are what matter: every benchmark here runs in the same process on the same machine.
-#include "FormFactor.h"
-#include "Meshing.h"
-#include "Radiosity.h"
-#include "RayScene.h"
-#include "Scene.h"
+#include "geometry/FormFactor.h"
+#include "scene/Meshing.h"
+#include "radiosity/Radiosity.h"
+#include "geometry/RayScene.h"
+#include "scene/Scene.h"
 
 #include <benchmark/benchmark.h>
 #include <random>

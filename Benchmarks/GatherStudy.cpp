@@ -9,13 +9,13 @@
 //  3. Thread scaling of the gather.
 // Usage: radgather-study [SCENE] [--quick] [--json FILE]
 #include "Error.h"
-#include "Gather.h"
-#include "Image.h"
-#include "Meshing.h"
-#include "Radiosity.h"
-#include "RayScene.h"
-#include "Sampling.h"
-#include "Scene.h"
+#include "gather/Gather.h"
+#include "io/Image.h"
+#include "scene/Meshing.h"
+#include "radiosity/Radiosity.h"
+#include "geometry/RayScene.h"
+#include "sampling/Sampling.h"
+#include "scene/Scene.h"
 
 #include <embree3/rtcore.h>
 #include <nlohmann/json.hpp>

@@ -1,18 +1,21 @@
-# RadGather Core: plain C++, no VTK.
-# CGAL-heavy code lives in Meshing.cpp alone (the build runs on 2 cores).
+# RadGather Core: plain C++, no VTK, in folders that show the architecture: geometry/ (primitives,
+# form factors, the Embree ray scene), sampling/ (random numbers and samplers), scene/ (OBJ input,
+# CGAL meshing, export), radiosity/ (the hierarchical solver), gather/ (the final gather), io/
+# (images, VTP, reports). Includes name the folder: #include "gather/Estimator.h".
+# CGAL-heavy code lives in scene/Meshing.cpp alone (the build runs on 2 cores).
 set(RG_CORE_SOURCES
-  SceneIO.cpp
-  Meshing.cpp
-  RayScene.cpp
-  Shaft.cpp
-  FormFactor.cpp
-  Radiosity.cpp
-  VtpWriter.cpp
-  Stats.cpp
-  Sampling.cpp
-  Image.cpp
-  Gather.cpp
-  SceneExport.cpp
+  scene/SceneIO.cpp
+  scene/Meshing.cpp
+  geometry/RayScene.cpp
+  radiosity/Shaft.cpp
+  geometry/FormFactor.cpp
+  radiosity/Radiosity.cpp
+  io/VtpWriter.cpp
+  io/Stats.cpp
+  sampling/Sampling.cpp
+  io/Image.cpp
+  gather/Gather.cpp
+  scene/SceneExport.cpp
   gather/GatherKernel.cpp
   gather/LinkMethods.cpp
   gather/Registry.cpp

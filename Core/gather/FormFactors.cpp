@@ -3,8 +3,8 @@
 // solid-angle sample (method B) for the others.
 #include "gather/Estimator.h"
 #include "gather/LinkMethods.h"
-#include "Gather.h"
-#include "Radiosity.h"
+#include "gather/Gather.h"
+#include "radiosity/Radiosity.h"
 
 namespace rg {
 namespace {

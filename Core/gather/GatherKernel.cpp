@@ -1,6 +1,6 @@
 #include "gather/GatherKernel.h"
-#include "Radiosity.h"
-#include "RayScene.h"
+#include "radiosity/Radiosity.h"
+#include "geometry/RayScene.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 // - the exact terms of fully visible links (Lambert's formula);
 // - the per-hit cache of samplers and the cosine hemisphere gather shared by 2.1 and 2.2.
 // The sample's state travels in small named structs: GatherPoint, SampleContext, RayCounts.
-#include "Geometry.h"
-#include "Sampling.h"
+#include "geometry/Geometry.h"
+#include "sampling/Sampling.h"
 
 #include <array>
 #include <atomic>

@@ -4,7 +4,7 @@
 // by method A-D, divided by P_j.
 #include "gather/Estimator.h"
 #include "gather/LinkMethods.h"
-#include "Gather.h"
+#include "gather/Gather.h"
 
 namespace rg {
 namespace {

@@ -1,6 +1,6 @@
 #include "gather/LinkMethods.h"
 #include "Error.h"
-#include "Radiosity.h"
+#include "radiosity/Radiosity.h"
 
 #include <cctype>
 

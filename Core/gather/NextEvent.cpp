@@ -2,8 +2,8 @@
 // solid-angle sample each (all of them up to GatherOptions::neeSumLimit, else one chosen by
 // power) with a shadow ray, plus a cosine hemisphere sample of L~ - L~e.
 #include "gather/Estimator.h"
-#include "Gather.h"
-#include "Radiosity.h"
+#include "gather/Gather.h"
+#include "radiosity/Radiosity.h"
 
 namespace rg {
 namespace {

@@ -2,8 +2,8 @@
 // interpolated from the radiance averaged (area-weighted) at the vertices shared by the leaves
 // of one input face (Gouraud). They return L, not an estimate of I, and cast no ray.
 #include "gather/Estimator.h"
-#include "Radiosity.h"
-#include "RayScene.h"
+#include "radiosity/Radiosity.h"
+#include "geometry/RayScene.h"
 
 #include <algorithm>
 #include <unordered_map>

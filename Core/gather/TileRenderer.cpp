@@ -1,8 +1,8 @@
 #include "gather/TileRenderer.h"
 #include "Error.h"
-#include "Gather.h"
-#include "Radiosity.h"
-#include "RayScene.h"
+#include "gather/Gather.h"
+#include "radiosity/Radiosity.h"
+#include "geometry/RayScene.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>

@@ -2,7 +2,7 @@
 // The image loop of the final gather: tiles in parallel (TBB), per pixel a counter-based random
 // stream (seed, pixel), stratified camera samples and gather strata, the running mean and
 // variance per channel (Welford), and the ray counts. Identical for any thread count.
-#include "Image.h"
+#include "io/Image.h"
 
 namespace rg {
 class Gatherer;

@@ -2,11 +2,11 @@
 // place that knows both; the filters only forward parameters. Every function throws rg::Error
 // on data it cannot convert.
 #pragma once
-#include "Gather.h"
-#include "Image.h"
-#include "Meshing.h"
-#include "Radiosity.h"
-#include "Scene.h"
+#include "gather/Gather.h"
+#include "io/Image.h"
+#include "scene/Meshing.h"
+#include "radiosity/Radiosity.h"
+#include "scene/Scene.h"
 
 #include <exception>
 #include <functional>

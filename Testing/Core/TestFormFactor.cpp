@@ -1,4 +1,4 @@
-#include "FormFactor.h"
+#include "geometry/FormFactor.h"
 #include <gtest/gtest.h>
 #include <random>
 

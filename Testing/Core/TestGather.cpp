@@ -1,10 +1,10 @@
 // Tests of the final gather: every estimator is an unbiased estimator of the same integral
 // I(x) = integral L~ G dA over the radiosity solution; furnace exactness; determinism.
 #include "Error.h"
-#include "Gather.h"
-#include "Meshing.h"
-#include "Radiosity.h"
-#include "Sampling.h"
+#include "gather/Gather.h"
+#include "scene/Meshing.h"
+#include "radiosity/Radiosity.h"
+#include "sampling/Sampling.h"
 #include "gather/Estimator.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>

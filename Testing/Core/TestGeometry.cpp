@@ -1,4 +1,4 @@
-#include "Geometry.h"
+#include "geometry/Geometry.h"
 #include <gtest/gtest.h>
 #include <random>
 

@@ -1,7 +1,7 @@
 // Tests of rg::Image I/O: bit-exact EXR round trip and its channel layout, reading foreign
 // (HALF, R,G,B-only, offset data window) EXR files, error handling, the sRGB PNG preview,
 // autoExposure and compare().
-#include "Image.h"
+#include "io/Image.h"
 #include "Error.h"
 #include "TestScenes.h"
 

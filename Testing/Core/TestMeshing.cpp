@@ -1,5 +1,5 @@
 #include "Error.h"
-#include "Meshing.h"
+#include "scene/Meshing.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 

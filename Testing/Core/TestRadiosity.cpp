@@ -1,7 +1,7 @@
 #include "Error.h"
-#include "FormFactor.h"
-#include "Meshing.h"
-#include "Radiosity.h"
+#include "geometry/FormFactor.h"
+#include "scene/Meshing.h"
+#include "radiosity/Radiosity.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include "Meshing.h"
-#include "RayScene.h"
+#include "scene/Meshing.h"
+#include "geometry/RayScene.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 #include <random>

@@ -11,7 +11,7 @@
 // All random streams are fixed, so the tests are deterministic; the statistical tolerances say
 // how unlikely a failure of a correct implementation would be for a random seed.
 #include "Error.h"
-#include "Sampling.h"
+#include "sampling/Sampling.h"
 
 #include <gtest/gtest.h>
 

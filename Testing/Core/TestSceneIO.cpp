@@ -1,7 +1,7 @@
 // Tests of rg::loadObj / rg::validateScene: the Cornell box data set, the OBJ features
 // RadGather relies on, and one test per class of bad input (each checking the message).
-#include "Meshing.h"
-#include "Scene.h"
+#include "scene/Meshing.h"
+#include "scene/Scene.h"
 #include "Error.h"
 #include "TestScenes.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 // Small scenes built in memory for the tests.
-#include "Scene.h"
+#include "scene/Scene.h"
 #include <chrono>
 #include <cstdio>
 #include <fstream>

@@ -1,9 +1,9 @@
-#include "Stats.h"
+#include "io/Stats.h"
 #include "Error.h"
-#include "Gather.h"
-#include "Meshing.h"
+#include "gather/Gather.h"
+#include "scene/Meshing.h"
 #include "gather/Estimator.h"
-#include "Radiosity.h"
+#include "radiosity/Radiosity.h"
 
 #include <nlohmann/json.hpp>
 #include <cstdio>

@@ -18,7 +18,7 @@
 // Conventions: all directions are unit vectors leaving the point x; solid angles in steradians;
 // all pdfs are with respect to solid angle unless said otherwise. Everything is double precision.
 // Random inputs u are in [0,1); samplers accept u == 1 too (clamped) but never produce NaN.
-#include "Geometry.h"
+#include "geometry/Geometry.h"
 #include <cstdint>
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "RayScene.h"
+#include "geometry/RayScene.h"
 #include "Error.h"
 
 #include <embree3/rtcore.h>

@@ -1,6 +1,6 @@
-#include "SceneExport.h"
+#include "scene/SceneExport.h"
 #include "Error.h"
-#include "Stats.h"
+#include "io/Stats.h"
 
 #include <nlohmann/json.hpp>
 #include <cstdint>

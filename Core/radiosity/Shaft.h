@@ -4,7 +4,7 @@
 // their vertices. The hull is built exactly from its supporting planes; a patch is cleared only
 // when a separating plane is found among the hull's faces and the patch's own plane, so the test
 // may call a free shaft blocked (never the reverse).
-#include "Geometry.h"
+#include "geometry/Geometry.h"
 #include <vector>
 
 namespace rg {

@@ -7,7 +7,7 @@
 // Numbers are parsed with std::from_chars (correctly rounded, locale-independent): a
 // reflectance written as 0.73 in the MTL is exactly the double 0.73 in the Scene.
 
-#include "Scene.h"
+#include "scene/Scene.h"
 #include "Error.h"
 
 #include <charconv>

@@ -1,6 +1,6 @@
 #pragma once
 // Scene description as read from a file: polygons with a material each, and an optional camera.
-#include "Geometry.h"
+#include "geometry/Geometry.h"
 #include <string>
 #include <vector>
 #include <optional>

@@ -3,9 +3,9 @@
 // pixel: L(x) = Le(x) + rho(x)/pi * I(x), with I(x) = integral of L~(y) G(x,y) dA_y over the
 // scene and L~ the hierarchical radiosity solution (piecewise constant on the leaf elements).
 // Every Monte Carlo estimator here is an unbiased estimator of the same I(x).
-#include "Geometry.h"
-#include "Image.h"
-#include "Scene.h"
+#include "geometry/Geometry.h"
+#include "io/Image.h"
+#include "scene/Scene.h"
 #include "gather/GatherKernel.h"
 #include "gather/LinkMethods.h"
 #include <atomic>

@@ -1,4 +1,4 @@
-#include "Shaft.h"
+#include "radiosity/Shaft.h"
 #include <algorithm>
 
 namespace rg {

@@ -1,6 +1,6 @@
 // Image I/O of the final gather: OpenEXR (C++ API of OpenEXR 3.1), sRGB PNG previews
 // (libpng simplified API), auto exposure and image comparison.
-#include "Image.h"
+#include "io/Image.h"
 #include "Error.h"
 
 #include <ImfChannelList.h>

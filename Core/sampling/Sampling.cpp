@@ -1,5 +1,5 @@
 // Sampling library of the RadGather Core. See Sampling.h for the interface and references.
-#include "Sampling.h"
+#include "sampling/Sampling.h"
 #include "Error.h"
 
 #include <algorithm>

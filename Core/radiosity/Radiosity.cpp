@@ -1,8 +1,8 @@
-#include "Radiosity.h"
+#include "radiosity/Radiosity.h"
 #include "Error.h"
-#include "FormFactor.h"
-#include "RayScene.h"
-#include "Shaft.h"
+#include "geometry/FormFactor.h"
+#include "geometry/RayScene.h"
+#include "radiosity/Shaft.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>

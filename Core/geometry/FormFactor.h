@@ -3,7 +3,7 @@
 //  - point to polygon: Lambert's contour formula, exact for a fully visible polygon, after
 //    clipping the polygon to the half-space in front of the receiving point;
 //  - polygon to polygon: Gauss-Legendre quadrature of the point form factor over the receiver.
-#include "Geometry.h"
+#include "geometry/Geometry.h"
 #include <vector>
 
 namespace rg {

@@ -1,6 +1,6 @@
 // Patch meshing with CGAL. This is the only translation unit that includes CGAL headers
 // (they are heavy and the build runs on 2 cores).
-#include "Meshing.h"
+#include "scene/Meshing.h"
 #include "Error.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -2,8 +2,8 @@
 // Export of a meshed scene for an independent renderer: the exact patches the solver uses,
 // triangulated, one binary PLY per material, plus a JSON description (materials, camera,
 // bounds). The study (scripts/study) turns it into a Mitsuba 3 scene for ground truth.
-#include "Meshing.h"
-#include "Scene.h"
+#include "scene/Meshing.h"
+#include "scene/Scene.h"
 #include <optional>
 #include <string>
 

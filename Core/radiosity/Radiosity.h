@@ -3,8 +3,8 @@
 // links carrying form factor, visibility and visibility class, brightness-weighted refinement,
 // gather + push-pull iterated to convergence. All radiometric state is radiance
 // [W m^-2 sr^-1] per RGB channel; radiosity is pi times it.
-#include "Geometry.h"
-#include "Meshing.h"
+#include "geometry/Geometry.h"
+#include "scene/Meshing.h"
 #include <cstdint>
 #include <functional>
 #include <memory>

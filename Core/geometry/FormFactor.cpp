@@ -1,5 +1,5 @@
-#include "FormFactor.h"
-#include "Sampling.h"
+#include "geometry/FormFactor.h"
+#include "sampling/Sampling.h"
 #include <algorithm>
 
 namespace rg {

@@ -1,6 +1,6 @@
-#include "Gather.h"
+#include "gather/Gather.h"
 #include "Error.h"
-#include "Radiosity.h"
+#include "radiosity/Radiosity.h"
 #include "gather/Estimator.h"
 #include "gather/TileRenderer.h"
 

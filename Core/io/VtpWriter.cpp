@@ -1,6 +1,6 @@
-#include "VtpWriter.h"
+#include "io/VtpWriter.h"
 #include "Error.h"
-#include "Radiosity.h"
+#include "radiosity/Radiosity.h"
 
 #include <cstdio>
 #include <fstream>

@@ -1,7 +1,7 @@
 #pragma once
 // Patch meshing: input polygons of any shape become planar triangles and convex quads.
-#include "Geometry.h"
-#include "Scene.h"
+#include "geometry/Geometry.h"
+#include "scene/Scene.h"
 #include <vector>
 
 namespace rg {

@@ -4,7 +4,7 @@
 // (float), and every ray offset is proportional to the scene size, so self-intersection is
 // avoided at any scale and position. Callers count their rays (no shared counter on the hot
 // path: an atomic increment per ray costs more than the ray on 2 threads).
-#include "Geometry.h"
+#include "geometry/Geometry.h"
 #include <atomic>
 #include <cstdint>
 #include <memory>
