@@ -106,7 +106,7 @@ void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s,
   s.rep.scene = a.scene;
   s.rep.threads = a.ro.threads > 0 ? a.ro.threads : tbb::info::default_concurrency();
   auto t = Clock::now();
-  s.scene = rg::loadObj(a.scene);
+  s.scene = rg::loadScene(a.scene);
   s.rep.timeLoad = since(t);
   if (afterLoad) afterLoad(s.scene);  // e.g. check the render options before solving
   t = Clock::now();
@@ -190,7 +190,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
 
 // The meshed patches and materials for an independent renderer (the study's ground truth).
 int runExport(const std::string& scenePath, double patchSize, const std::string& dir) {
-  rg::Scene scene = rg::loadObj(scenePath);
+  rg::Scene scene = rg::loadScene(scenePath);
   rg::MeshOptions mo;
   mo.maxEdge = patchSize;
   rg::PatchMesh mesh = rg::meshScene(scene, mo);

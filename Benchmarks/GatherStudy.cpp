@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
     else { std::fprintf(stderr, "usage: radgather-study [SCENE] [--quick] [--json FILE]\n"); return 2; }
   }
   try {
-    Scene sc = loadObj(scenePath);
+    Scene sc = loadScene(scenePath);
     if (!sc.camera) throw Error("the scene has no camera");
     PatchMesh mesh = meshScene(sc);
     RadiosityOptions ro;

@@ -49,6 +49,11 @@ struct Scene {
 /// non-finite emission, an empty scene (no faces).
 Scene loadObj(const std::string& path);
 
+/// Load a scene in the format its extension names (case-insensitive). Formats: .obj (loadObj).
+/// Any other extension: rg::Error (input) naming the formats. The one entry point for front
+/// ends; a new format is one reader and one line in scene/SceneIO.cpp's table.
+Scene loadScene(const std::string& path);
+
 /// Check a Scene built in memory with the same rules as loadObj. Throws rg::Error.
 void validateScene(const Scene& scene);
 

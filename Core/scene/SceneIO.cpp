@@ -10,6 +10,7 @@
 #include "scene/Scene.h"
 #include "Error.h"
 
+#include <cctype>
 #include <charconv>
 #include <cerrno>
 #include <climits>
@@ -595,6 +596,28 @@ Scene loadObj(const std::string& path) {
 
   validateScene(scene);
   return scene;
+}
+
+namespace {
+struct SceneFormat {
+  const char* extension;  ///< lower case, with the dot
+  Scene (*load)(const std::string&);
+};
+const SceneFormat kFormats[] = {
+    {".obj", loadObj},
+};
+}  // namespace
+
+Scene loadScene(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string known;
+  for (const SceneFormat& f : kFormats) {
+    if (ext == f.extension) return f.load(path);
+    known += (known.empty() ? "" : ", ") + std::string(f.extension);
+  }
+  throw Error(path + ": unknown scene format " + squote(ext.empty() ? std::string("(no extension)") : ext) +
+              " (known: " + known + ")");
 }
 
 }  // namespace rg

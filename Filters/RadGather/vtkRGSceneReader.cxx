@@ -24,7 +24,7 @@ int vtkRGSceneReader::RequestData(vtkInformation*, vtkInformationVector**, vtkIn
   }
   try
   {
-    rgvtk::sceneToPolyData(rg::loadObj(this->FileName), output);
+    rgvtk::sceneToPolyData(rg::loadScene(this->FileName), output);
   }
   catch (const std::exception& e)
   {

@@ -526,3 +526,20 @@ TEST(SceneIO, PolygonWithThousandsOfVertices) {
   EXPECT_EQ(m.report.droppedDegenerate + m.report.droppedSelfIntersecting, 0);
   EXPECT_GE(m.patches.size(), size_t(n - 2) / 2);  // triangles and merged quads
 }
+
+// One entry point picks the reader by extension; an unknown one is an input error naming the
+// formats, and the extension's case does not matter.
+TEST(SceneIO, LoadSceneDispatchesByExtension) {
+  TempDir d;
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_EQ(rg::loadScene(d.write("t.OBJ", tri)).faces.size(), 1u);
+  for (const char* name : {"t.ply", "t"}) {
+    try {
+      rg::loadScene(d.write(name, tri));
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const rg::Error& e) {
+      EXPECT_EQ(e.kind(), rg::ErrorKind::Input);
+      expectContains(e.what(), {"unknown scene format", ".obj"});
+    }
+  }
+}
