@@ -215,7 +215,8 @@ void addCommon(CLI::App* c, CommonArgs& a) {
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, rg::RadiosityOptions::Oracle>{
               {"bfa", rg::RadiosityOptions::Oracle::BFA}, {"spread", rg::RadiosityOptions::Oracle::Spread}},
-          CLI::ignore_case));
+          CLI::ignore_case))
+      ->default_str("bfa");
   c->add_option("--tol", a.ro.tolerance, "relative change of total power to stop at")
       ->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--seed", a.ro.seed, "random seed")->capture_default_str();
@@ -272,6 +273,8 @@ int main(int argc, char** argv) {
   exp->add_option("--patch-size", exportPatchSize, "longest patch edge in scene units (0: as input)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
 
+  auto* opts = app.add_subcommand("options", "List the options of solve and render with their defaults, as JSON");
+
   bool estimatorsJson = false;
   auto* est = app.add_subcommand("estimators", "List the final gather's estimators (the registry)");
   est->add_flag("--json", estimatorsJson, "as JSON");
@@ -285,6 +288,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints the parser's message and usage
     return rg::exitStatus(rg::ErrorKind::Input);
+  }
+  if (*opts) {  // one description of the options, read by the test that keeps VTK and ParaView in step
+    nlohmann::json j;
+    for (CLI::App* sub : {solve, render}) {
+      j[sub->get_name()] = nlohmann::json::array();
+      for (const CLI::Option* o : sub->get_options()) {
+        if (o->get_single_name() == "help") continue;
+        j[sub->get_name()].push_back({{"name", o->get_single_name()}, {"default", o->get_default_str()},
+                                      {"positional", o->get_lnames().empty()}});
+      }
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
   }
   if (*est) {
     nlohmann::json j = nlohmann::json::array();

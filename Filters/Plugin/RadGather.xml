@@ -136,6 +136,11 @@
         <IntRangeDomain name="range" min="1" max="64"/>
         <Documentation>Stratified shadow rays per link (k x k).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="QuadOrder" label="Form Factor Quadrature Order" command="SetQuadOrder"
+                         number_of_elements="1" default_values="3">
+        <IntRangeDomain name="range" min="1" max="8"/>
+        <Documentation>Gauss points per dimension on the receiver, for the link form factors.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Seed" label="Seed" command="SetSeed" number_of_elements="1"
                          default_values="1">
         <IntRangeDomain name="range" min="0" max="1000000"/>
@@ -211,6 +216,23 @@
         <IntRangeDomain name="range" min="1" max="1024"/>
         <Documentation>Stratified, jittered samples per pixel.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="OccludedWeight" label="Occluded Link Weight" command="SetOccludedWeight"
+                            number_of_elements="1" default_values="0.01">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Links estimator: the choice weight of links the solver found occluded,
+          relative to F*L. Above 0 the estimator stays unbiased if the solver's rays missed a gap.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaxRejection" label="Method C Tries" command="SetMaxRejection"
+                         number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="1" max="1024"/>
+        <Documentation>Method C: tries of the cosine-box sampler before falling back to B.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NeeSumLimit" label="NEE Emitter Sum Limit" command="SetNeeSumLimit"
+                         number_of_elements="1" default_values="8">
+        <IntRangeDomain name="range" min="0" max="100000"/>
+        <Documentation>Next-event estimation sums over all emitter patches up to this many, else
+          picks one by power per sample.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1" max="256"/>
@@ -239,12 +261,12 @@
         there is one.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Eye" label="Camera Eye" command="SetEye" number_of_elements="3"
-                            default_values="278 273 -800">
+                            default_values="0 0 0">
         <DoubleRangeDomain name="range"/>
         <Documentation>Camera position (scene units).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Target" label="Camera Target" command="SetTarget"
-                            number_of_elements="3" default_values="278 273 0">
+                            number_of_elements="3" default_values="0 0 1">
         <DoubleRangeDomain name="range"/>
         <Documentation>Point the camera looks at.</Documentation>
       </DoubleVectorProperty>
@@ -254,7 +276,7 @@
         <Documentation>Up direction of the camera.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="FovY" label="Vertical Field Of View" command="SetFovY"
-                            number_of_elements="1" default_values="39.3077">
+                            number_of_elements="1" default_values="40">
         <DoubleRangeDomain name="range" min="1" max="170"/>
         <Documentation>Vertical field of view in degrees.</Documentation>
       </DoubleVectorProperty>

@@ -159,6 +159,8 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.seed = static_cast<uint64_t>(this->Seed);
     go.threads = this->Threads;
     go.occludedWeight = this->OccludedWeight;
+    go.maxRejection = this->MaxRejection;
+    go.neeSumLimit = this->NeeSumLimit;
     if (this->Camera)
     {
       double v[3];
@@ -201,6 +203,9 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Colour: " << rg::colourName(static_cast<rg::ColourMode>(this->Colour)) << "\n"
      << indent << "Spp: " << this->Spp << "\n"
      << indent << "HitSamples: " << this->HitSamples << "\n"
+     << indent << "MaxRejection: " << this->MaxRejection << "\n"
+     << indent << "NeeSumLimit: " << this->NeeSumLimit << "\n"
+     << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "Size: " << this->Width << " x " << this->Height << "\n"
      << indent << "Threads: " << this->Threads << "\n"

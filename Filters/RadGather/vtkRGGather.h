@@ -127,6 +127,18 @@ public:
   ///@}
 
   ///@{
+  /// Method C: tries of the (theta,phi)-box sampler before falling back to B; default 16.
+  vtkSetClampMacro(MaxRejection, int, 1, 1 << 20);
+  vtkGetMacro(MaxRejection, int);
+  ///@}
+
+  ///@{
+  /// nee: sum over all emitter patches up to this many, else pick one by power; default 8.
+  vtkSetClampMacro(NeeSumLimit, int, 0, 1 << 30);
+  vtkGetMacro(NeeSumLimit, int);
+  ///@}
+
+  ///@{
   /// Camera used when no vtkCamera is set and the input has no scene camera (or
   /// UseSceneCamera is off). FovY is the vertical field of view in degrees.
   vtkSetVector3Macro(Eye, double);
@@ -172,10 +184,13 @@ protected:
   int Height = 256;
   int Threads = 0;
   double OccludedWeight = 0.01;
-  double Eye[3] = { 278.0, 273.0, -800.0 };
-  double Target[3] = { 278.0, 273.0, 0.0 };
+  int MaxRejection = 16;
+  int NeeSumLimit = 8;
+  // rg::Camera's defaults (no scene's in particular).
+  double Eye[3] = { 0.0, 0.0, 0.0 };
+  double Target[3] = { 0.0, 0.0, 1.0 };
   double Up[3] = { 0.0, 1.0, 0.0 };
-  double FovY = 39.3;
+  double FovY = 40.0;
   vtkTypeBool UseSceneCamera = 1;
   vtkCamera* Camera = nullptr;
   int RestoreCount = 0;
