@@ -90,3 +90,22 @@ def test_image_size_and_camera_defaults():
     # no scene's camera as the default: rg::Camera's own (eye at the origin, looking along +z)
     assert g.GetEye() == (0.0, 0.0, 0.0) and g.GetTarget() == (0.0, 0.0, 1.0) and g.GetFovY() == 40.0
     assert xml["Eye"].get("default_values").split() == ["0", "0", "0"]
+
+
+def test_python_pipeline_forwards_every_option():
+    p = radgather.pipeline(os.path.join(SRC, "Data", "cornell_box.obj"), patch_size=95, eps=1e-3, vis_rays=4,
+                           quad_order=2, spp=3, hit_samples=2, max_rejection=5, nee_sum_limit=3,
+                           occluded_weight=0.2, estimator="nee", method="C", colour="sum", seed=7, threads=1,
+                           width=20, height=10, eye=(1, 2, 3))
+    m, r, g = p["mesher"], p["radiosity"], p["gather"]
+    assert m.GetPatchSize() == 95 and r.GetEps() == 1e-3 and r.GetVisRays() == 4 and r.GetQuadOrder() == 2
+    assert (g.GetSpp(), g.GetHitSamples(), g.GetMaxRejection(), g.GetNeeSumLimit()) == (3, 2, 5, 3)
+    assert g.GetOccludedWeight() == 0.2 and g.GetEstimatorName() == "nee"
+    assert g.GetMethod() == 2 and g.GetColour() == 0  # C, sum
+    assert r.GetSeed() == g.GetSeed() == 7 and r.GetThreads() == g.GetThreads() == 1
+    assert (g.GetWidth(), g.GetHeight(), g.GetEye()) == (20, 10, (1.0, 2.0, 3.0))
+    with pytest.raises(TypeError):
+        radgather.pipeline("x.obj", no_such_option=1)
+    # the defaults are the filters' (and the command line's)
+    d = radgather.pipeline("x.obj")["gather"]
+    assert (d.GetWidth(), d.GetSpp(), d.GetEstimatorName()) == (256, 16, "links")

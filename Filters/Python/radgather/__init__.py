@@ -31,26 +31,43 @@ __all__ = ["vtkRGSceneReader", "vtkRGMesher", "vtkRGRadiosity", "vtkRGGather",
            "vtkRGEXRReader", "vtkRGEXRWriter", "ELEMENTS", "LINKS", "HIERARCHY", "pipeline"]
 
 
-def pipeline(obj_file, patch_size=0.0, eps=2e-4, width=128, height=128, spp=16, seed=1,
-             estimator="links", threads=0):
+def _camel(name):
+    return "".join(w[:1].upper() + w[1:] for w in name.split("_"))
+
+
+def pipeline(obj_file, **options):
     """The whole chain reader -> mesher -> radiosity -> gather, returned as a dict of the
-    four algorithms (nothing is executed until an Update)."""
+    four algorithms (nothing is executed until an Update).
+
+    Every keyword is a filter property in snake case, forwarded to its setter: the mesher's
+    (patch_size, ...), the radiosity's (eps, vis_rays, quad_order, oracle, min_area, tolerance,
+    ...) and the gather's (spp, hit_samples, width, height, method, colour, max_rejection,
+    nee_sum_limit, occluded_weight, eye, ...). `estimator`, `method` and `colour` take names
+    (SetEstimatorName...). `seed` and `threads` go to both the radiosity and the gather. The
+    defaults are the filters' own, the same as the command line's (radgather options)."""
     reader = vtkRGSceneReader()
     reader.SetFileName(str(obj_file))
     mesher = vtkRGMesher()
-    mesher.SetPatchSize(patch_size)
     mesher.SetInputConnection(reader.GetOutputPort())
     radiosity = vtkRGRadiosity()
-    radiosity.SetEps(eps)
-    radiosity.SetThreads(threads)
     radiosity.SetInputConnection(mesher.GetOutputPort())
     gather = vtkRGGather()
-    gather.SetWidth(width)
-    gather.SetHeight(height)
-    gather.SetSpp(spp)
-    gather.SetSeed(seed)
-    gather.SetThreads(threads)
-    gather.SetEstimatorName(estimator)
     gather.SetInputConnection(0, radiosity.GetOutputPort(HIERARCHY))
     gather.SetInputConnection(1, radiosity.GetOutputPort(LINKS))
+    for key, value in options.items():
+        prop = _camel(key)
+        targets = [f for f in (mesher, radiosity, gather) if hasattr(f, "Set" + prop + "Name") or
+                   (hasattr(f, "Set" + prop) and hasattr(f, "Get" + prop))]
+        if key in ("seed", "threads"):
+            targets = [radiosity, gather]
+        if not targets:
+            raise TypeError("pipeline() got an unknown option %r (a property of vtkRGMesher, vtkRGRadiosity "
+                            "or vtkRGGather in snake case)" % key)
+        for f in targets:
+            if isinstance(value, str) and hasattr(f, "Set" + prop + "Name"):
+                getattr(f, "Set" + prop + "Name")(value)
+            elif isinstance(value, (tuple, list)):
+                getattr(f, "Set" + prop)(*value)
+            else:
+                getattr(f, "Set" + prop)(value)
     return {"reader": reader, "mesher": mesher, "radiosity": radiosity, "gather": gather}
