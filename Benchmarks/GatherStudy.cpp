@@ -18,6 +18,7 @@
 #include "scene/Scene.h"
 
 #include <embree3/rtcore.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -184,17 +185,11 @@ nlohmann::json perCallCosts(const RadiositySolver& s, size_t calls) {
 int main(int argc, char** argv) {
   std::string scenePath = RG_DATA_DIR "/cornell_box.obj", jsonPath;
   bool quick = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", a.c_str()); std::exit(2); }
-      return argv[++i];
-    };
-    if (a == "--quick") quick = true;
-    else if (a == "--json") jsonPath = next();
-    else if (!a.empty() && a[0] != '-') scenePath = a;
-    else { std::fprintf(stderr, "usage: radgather-study [SCENE] [--quick] [--json FILE]\n"); return 2; }
-  }
+  CLI::App app{"radgather-study: the cost of the final gather's machinery, in one run"};
+  app.add_option("scene", scenePath, "scene (default: the Cornell box)")->capture_default_str();
+  app.add_flag("--quick", quick, "fewer rays and samples (the study's CI smoke run)");
+  app.add_option("--json", jsonPath, "write every figure to this JSON file");
+  CLI11_PARSE(app, argc, argv);
   try {
     Scene sc = loadScene(scenePath);
     if (!sc.camera) throw Error("the scene has no camera");
