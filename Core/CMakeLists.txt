@@ -10,6 +10,7 @@ set(RG_CORE_SOURCES
   radiosity/Shaft.cpp
   geometry/FormFactor.cpp
   radiosity/Radiosity.cpp
+  radiosity/Solution.cpp
   io/VtpWriter.cpp
   io/Stats.cpp
   sampling/Sampling.cpp

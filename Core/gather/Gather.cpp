@@ -57,7 +57,9 @@ void Gatherer::validate(const GatherOptions& o) {
   (void)check;
 }
 
-Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
+Gatherer::Gatherer(const RadiositySolver& s, GatherOptions opt) : Gatherer(s.solution(), std::move(opt)) {}
+
+Gatherer::Gatherer(const RadiositySolution& s, GatherOptions opt) : s_(s), opt_(std::move(opt)) {
   validate(opt_);
   info_ = &findEstimator(opt_.estimator);
   opt_.estimator = info_->name;  // canonical spelling

@@ -19,6 +19,7 @@
 namespace rg {
 
 class RadiositySolver;
+class RadiositySolution;
 class IrradianceEstimator;
 class RadianceDisplay;
 struct EstimatorInfo;
@@ -81,6 +82,8 @@ struct PinholeCamera {
 /// registry), the kernel of shared services, and the tile renderer.
 class Gatherer {
 public:
+  Gatherer(const RadiositySolution& solution, GatherOptions opt);
+  /// The same over a solver's solution.
   Gatherer(const RadiositySolver& solver, GatherOptions opt);
   ~Gatherer();
   /// The checks the constructor makes on the options alone (estimator name, sizes, samples,
@@ -107,7 +110,7 @@ public:
   RGB analyticIrradiance(const Vec3& x, int leaf) const { return kernel_->analyticIrradiance(x, leaf); }
 
 private:
-  const RadiositySolver& s_;
+  const RadiositySolution& s_;
   GatherOptions opt_;
   GatherStats stats_;
   const EstimatorInfo* info_ = nullptr;

@@ -1,5 +1,5 @@
 #include "gather/GatherKernel.h"
-#include "radiosity/Radiosity.h"
+#include "radiosity/Solution.h"
 #include "geometry/RayScene.h"
 
 #include <algorithm>
@@ -40,7 +40,7 @@ struct GatherKernel::PatchFrame {
   bool tri = false, parallelogram = false;
 };
 
-GatherKernel::GatherKernel(const RadiositySolver& s, double occludedWeight) : s_(s), occludedWeight_(occludedWeight) {
+GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight) : s_(s), occludedWeight_(occludedWeight) {
   const auto& el = s_.elements();
   buildPatchFrames();
   sampling_.resize(el.size());
@@ -66,7 +66,7 @@ GatherKernel::~GatherKernel() = default;
 
 const std::vector<Element>& GatherKernel::elements() const { return s_.elements(); }
 const RayScene& GatherKernel::rayScene() const { return s_.rayScene(); }
-int GatherKernel::patches() const { return s_.stats().patches; }
+int GatherKernel::patches() const { return s_.patches(); }
 
 const LinkTable& GatherKernel::table(int leaf) const {
   std::call_once(tableOnce_[leaf], [&] {
@@ -112,8 +112,8 @@ const LinkTable& GatherKernel::table(int leaf) const {
 
 void GatherKernel::buildPatchFrames() {
   const auto& el = s_.elements();
-  frames_.resize(s_.stats().patches);
-  for (int p = 0; p < s_.stats().patches; ++p) {
+  frames_.resize(s_.patches());
+  for (int p = 0; p < s_.patches(); ++p) {
     PatchFrame& f = frames_[p];
     const Polygon& poly = el[p].poly;
     f.o = poly.v[0];

@@ -20,7 +20,7 @@
 
 namespace rg {
 
-class RadiositySolver;
+class RadiositySolution;
 class RayScene;
 struct Element;
 
@@ -119,10 +119,10 @@ class GatherKernel {
 public:
   /// occludedWeight: the defensive choice weight of links the solver found occluded, relative
   /// to F*L (keeps link importance sampling unbiased if the solver's rays missed a gap).
-  GatherKernel(const RadiositySolver& s, double occludedWeight);
+  GatherKernel(const RadiositySolution& s, double occludedWeight);
   ~GatherKernel();
 
-  const RadiositySolver& solver() const { return s_; }
+  const RadiositySolution& solution() const { return s_; }
   const std::vector<Element>& elements() const;
   const RayScene& rayScene() const;
   int patches() const;
@@ -170,7 +170,7 @@ private:
   void buildPatchFrames();
   void patchParams(int patch, const Vec3& y, double& a, double& b) const;
 
-  const RadiositySolver& s_;
+  const RadiositySolution& s_;
   double occludedWeight_;
   mutable std::vector<std::unique_ptr<LinkTable>> tables_;
   mutable std::unique_ptr<std::once_flag[]> tableOnce_;

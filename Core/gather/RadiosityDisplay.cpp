@@ -50,7 +50,7 @@ public:
 private:
   void build() {
     const auto& el = k_.elements();
-    const RadiositySolver& s = k_.solver();
+    const RadiositySolution& s = k_.solution();
     const double q = 1e-9 * std::max(k_.rayScene().bounds().diagonal(), 1e-300);
     struct Key {
       int64_t x, y, z;

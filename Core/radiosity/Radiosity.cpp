@@ -45,7 +45,7 @@ constexpr size_t kMaxElements = 20'000'000;
 } // namespace
 
 RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
-    : mesh_(mesh), opt_(std::move(opt)) {
+    : mesh_(mesh), opt_(std::move(opt)), sol_(mesh) {
   if (mesh.patches.empty()) throw Error("radiosity: the mesh has no patches");
   if (!(opt_.eps > 0) || !std::isfinite(opt_.eps)) throw Error("radiosity: eps must be > 0");
   if (!(opt_.minAreaRel >= 0)) throw Error("radiosity: minimum area must be >= 0");
@@ -55,7 +55,7 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
 
   std::vector<Polygon> polys;
   polys.reserve(mesh.patches.size());
-  elements_.reserve(mesh.patches.size() * 4);
+  sol_.elements_.reserve(mesh.patches.size() * 4);
   double totalArea = 0;
   for (size_t i = 0; i < mesh.patches.size(); ++i) {
     const Patch& p = mesh.patches[i];
@@ -69,7 +69,7 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
     e.rho = m.reflectance;
     e.Le = m.emission;
     e.L = m.emission;
-    elements_.push_back(e);
+    sol_.elements_.push_back(e);
     totalArea += p.area;
     stats_.emittedPower += kPi * m.emission.sum() * p.area;
     threshold_ += kPi * m.emission.maxc() * p.area;
@@ -78,7 +78,7 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
   stats_.patches = static_cast<int>(mesh.patches.size());
   threshold_ *= opt_.eps;
   minArea_ = opt_.minAreaRel * totalArea;
-  rays_ = std::make_unique<RayScene>(polys);
+  sol_.rays_ = std::make_shared<const RayScene>(polys);
   shaft_ = std::make_unique<ShaftTester>(polys);
 }
 
@@ -90,8 +90,8 @@ bool RadiositySolver::report(double f, const char* phase) {
 }
 
 void RadiositySolver::evaluateLink(Link& l) const {
-  const Element& r = elements_[l.receiver];
-  const Element& s = elements_[l.source];
+  const Element& r = sol_.elements_[l.receiver];
+  const Element& s = sol_.elements_[l.source];
   double fmin, fmax;
   l.F = formFactorPolygonPolygon(r.poly, s.poly, opt_.quadOrder, fmin, fmax);
   l.Fspread = static_cast<float>(fmax - fmin);
@@ -119,13 +119,13 @@ void RadiositySolver::evaluateLink(Link& l) const {
     double w = cx * cy / (d2 * d2);
     ++contrib;
     wsum += w;
-    if (rays_->visible(x, r.normal, y, s.normal)) { wvis += w; ++seen; }
+    if (sol_.rays_->visible(x, r.normal, y, s.normal)) { wvis += w; ++seen; }
   }
   l.rays = static_cast<uint8_t>(contrib);
   if (contrib == 0) {
     // The random pairs all missed the mutually visible part: fall back to the centroids.
     Vec3 x = r.poly.centroid(), y = s.poly.centroid();
-    bool v = rays_->visible(x, r.normal, y, s.normal);
+    bool v = sol_.rays_->visible(x, r.normal, y, s.normal);
     l.rays = 1;
     // One ray says little: the pair stays 'partial' (refinable, re-tested) either way.
     l.vis = v ? 1.0f : 0.0f;
@@ -157,7 +157,7 @@ void RadiositySolver::buildInitialLinks() {
   // memory is one block's candidates, and progress (and abort) is reported between blocks
   // from the calling thread. The order, hence the result, does not depend on the block size.
   const int n = static_cast<int>(mesh_.patches.size());
-  links_.clear();
+  sol_.links_.clear();
   std::vector<Link> cand;
   const size_t blockPairs = 1 << 16;
   int i = 0;
@@ -166,8 +166,8 @@ void RadiositySolver::buildInitialLinks() {
     for (; i < n && cand.size() < blockPairs; ++i)
       for (int j = 0; j < n; ++j) {
         if (i == j) continue;
-        const Element& a = elements_[i];
-        const Element& b = elements_[j];
+        const Element& a = sol_.elements_[i];
+        const Element& b = sol_.elements_[j];
         if (!mayFaceEachOther(a.poly, a.normal, b.poly, b.normal)) continue;
         Link l;
         l.receiver = i;
@@ -178,18 +178,18 @@ void RadiositySolver::buildInitialLinks() {
     evaluate(cand);
     for (auto& l : cand) {
       if (!(l.F > 0)) { stats_.linksZeroDropped++; continue; }
-      links_.push_back(l);
+      sol_.links_.push_back(l);
     }
     if (!report(0.5 * double(i) / n, "initial links")) throw Error("radiosity: aborted", ErrorKind::Aborted);
   }
 }
 
 void RadiositySolver::subdivide(int e) {
-  if (elements_[e].firstChild >= 0) return;
-  if (elements_.size() + 4 > kMaxElements)
+  if (sol_.elements_[e].firstChild >= 0) return;
+  if (sol_.elements_.size() + 4 > kMaxElements)
     throw Error("radiosity: more than " + std::to_string(kMaxElements) +
                 " elements; raise eps or the minimum area");
-  const Element parent = elements_[e];  // copy: push_back may reallocate
+  const Element parent = sol_.elements_[e];  // copy: push_back may reallocate
   const Polygon& p = parent.poly;
   Polygon c[4];
   if (p.n == 4) {
@@ -212,7 +212,7 @@ void RadiositySolver::subdivide(int e) {
       c[k].v[0] = tris[k][0]; c[k].v[1] = tris[k][1]; c[k].v[2] = tris[k][2];
     }
   }
-  const int first = static_cast<int>(elements_.size());
+  const int first = static_cast<int>(sol_.elements_.size());
   for (int k = 0; k < 4; ++k) {
     Element ch;
     ch.poly = c[k];
@@ -224,17 +224,17 @@ void RadiositySolver::subdivide(int e) {
     ch.rho = parent.rho;
     ch.Le = parent.Le;
     ch.L = parent.L;
-    elements_.push_back(ch);
+    sol_.elements_.push_back(ch);
   }
-  elements_[e].firstChild = first;
+  sol_.elements_[e].firstChild = first;
 }
 
 void RadiositySolver::refinePass(bool& changed) {
   changed = false;
   std::vector<Link> keep;
-  keep.reserve(links_.size());
-  std::vector<Link> work = std::move(links_);
-  links_.clear();
+  keep.reserve(sol_.links_.size());
+  std::vector<Link> work = std::move(sol_.links_);
+  sol_.links_.clear();
   size_t created = 0;
   while (!work.empty()) {
     std::vector<Link> pending;
@@ -243,8 +243,8 @@ void RadiositySolver::refinePass(bool& changed) {
       // Occluded links carry nothing in the solver but stay in the store: the final gather
       // keeps a small defensive probability for them (16 rays may miss a gap).
       if (l.cls == VisClass::Occluded) { keep.push_back(l); continue; }
-      const Element& r = elements_[l.receiver];
-      const Element& s = elements_[l.source];
+      const Element& r = sol_.elements_[l.receiver];
+      const Element& s = sol_.elements_[l.source];
       const double dF = opt_.oracle == RadiosityOptions::Oracle::BFA || l.cls != VisClass::Full
                             ? l.F : double(l.Fspread);
       const double oracle = kPi * s.L.maxc() * dF * r.area;
@@ -257,7 +257,7 @@ void RadiositySolver::refinePass(bool& changed) {
       if (split < 0) { keep.push_back(l); continue; }
       subdivide(split);
       changed = true;
-      const int first = elements_[split].firstChild;
+      const int first = sol_.elements_[split].firstChild;
       for (int k = 0; k < 4; ++k) {
         Link c;
         c.receiver = split == l.receiver ? first + k : l.receiver;
@@ -274,19 +274,12 @@ void RadiositySolver::refinePass(bool& changed) {
     if (!report(0.5 + 0.5 * std::min(1.0, double(keep.size()) / (keep.size() + work.size() + 1)), "refine"))
       throw Error("radiosity: aborted", ErrorKind::Aborted);
   }
-  links_ = std::move(keep);
+  sol_.links_ = std::move(keep);
 }
 
-void RadiositySolver::buildCSR() {
-  std::stable_sort(links_.begin(), links_.end(),
-                   [](const Link& a, const Link& b) { return a.receiver < b.receiver; });
-  linkOffset_.assign(elements_.size() + 1, 0);
-  for (const Link& l : links_) linkOffset_[l.receiver + 1]++;
-  for (size_t i = 0; i < elements_.size(); ++i) linkOffset_[i + 1] += linkOffset_[i];
-}
 
 RGB RadiositySolver::pushPull(int e, const RGB& down) {
-  Element& el = elements_[e];
+  Element& el = sol_.elements_[e];
   RGB in = down + el.Lin;
   if (el.isLeaf()) {
     el.L = el.Le + el.rho * in;
@@ -296,32 +289,32 @@ RGB RadiositySolver::pushPull(int e, const RGB& down) {
   for (int k = 0; k < 4; ++k) {
     const int c = el.firstChild + k;
     RGB lc = pushPull(c, in);
-    sum += lc * (elements_[c].area / el.area);
+    sum += lc * (sol_.elements_[c].area / el.area);
   }
   el.L = sum;
   return sum;
 }
 
 double RadiositySolver::sweep() {
-  const int ne = static_cast<int>(elements_.size());
+  const int ne = static_cast<int>(sol_.elements_.size());
   tbb::parallel_for(0, ne, [&](int e) {
     RGB g(0.0);
-    for (int i = linkOffset_[e]; i < linkOffset_[e + 1]; ++i) {
-      const Link& l = links_[i];
-      g += elements_[l.source].L * l.transport();
+    for (int i = sol_.linkOffset_[e]; i < sol_.linkOffset_[e + 1]; ++i) {
+      const Link& l = sol_.links_[i];
+      g += sol_.elements_[l.source].L * l.transport();
     }
-    elements_[e].Lin = g;
+    sol_.elements_[e].Lin = g;
   });
   tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0)); });
   double P = 0;
-  for (int p = 0; p < stats_.patches; ++p) P += kPi * elements_[p].L.sum() * elements_[p].area;
+  for (int p = 0; p < stats_.patches; ++p) P += kPi * sol_.elements_[p].L.sum() * sol_.elements_[p].area;
   double rel = P > 0 ? std::abs(P - stats_.totalPower) / P : 0.0;
   stats_.totalPower = P;
   return rel;
 }
 
 void RadiositySolver::solveSystem() {
-  buildCSR();
+  sol_.buildIndex();
   for (int it = 0; it < opt_.maxIterations; ++it) {
     double rel = sweep();
     stats_.iterations++;
@@ -332,34 +325,11 @@ void RadiositySolver::solveSystem() {
 }
 
 void RadiositySolver::restore(std::vector<Element> el, std::vector<Link> links) {
-  const int P = stats_.patches;
-  const int n = static_cast<int>(el.size());
-  if (n < P) throw Error("restore: fewer elements than patches");
-  for (int i = 0; i < n; ++i) {
-    const Element& e = el[i];
-    if ((i < P) != (e.parent < 0)) throw Error("restore: element " + std::to_string(i) + " has a wrong parent");
-    if (e.parent >= n || (e.firstChild >= 0 && (e.firstChild + 3 >= n || e.firstChild <= i)) ||
-        e.patch < 0 || e.patch >= P)
-      throw Error("restore: element " + std::to_string(i) + " has out-of-range indices");
-    if (e.poly.n != 3 && e.poly.n != 4) throw Error("restore: element " + std::to_string(i) + " is not a triangle or quad");
-    if (e.firstChild >= 0)
-      for (int k = 0; k < 4; ++k)
-        if (el[e.firstChild + k].parent != i) throw Error("restore: children of element " + std::to_string(i) + " disagree");
-    for (int c = 0; c < 3; ++c)
-      if (!std::isfinite(e.L[c]) || !std::isfinite(e.Le[c]) || !std::isfinite(e.rho[c]))
-        throw Error("restore: element " + std::to_string(i) + " has non-finite values");
-  }
-  for (const Link& l : links)
-    if (l.receiver < 0 || l.receiver >= n || l.source < 0 || l.source >= n || !std::isfinite(l.F) ||
-        !(l.vis >= 0 && l.vis <= 1))
-      throw Error("restore: a link has invalid endpoints or values");
-  elements_ = std::move(el);
-  links_ = std::move(links);
-  buildCSR();
-  stats_.elements = n;
-  stats_.links = static_cast<int>(links_.size());
+  sol_ = RadiositySolution::restore(mesh_, std::move(el), std::move(links));
+  stats_.elements = static_cast<int>(sol_.elements_.size());
+  stats_.links = static_cast<int>(sol_.links_.size());
   stats_.leaves = 0;
-  for (const auto& e : elements_) stats_.leaves += e.isLeaf();
+  for (const auto& e : sol_.elements_) stats_.leaves += e.isLeaf();
   stats_.converged = true;
 }
 
@@ -385,24 +355,24 @@ void RadiositySolver::solve() {
       solveSystem();
       stats_.timeSolve += since(t);
     }
-    buildCSR();
+    sol_.buildIndex();
     stats_.timeTotal = since(t0);
   });
   report(1.0, "done");
-  stats_.elements = static_cast<int>(elements_.size());
-  stats_.links = static_cast<int>(links_.size());
+  stats_.elements = static_cast<int>(sol_.elements_.size());
+  stats_.links = static_cast<int>(sol_.links_.size());
   stats_.leaves = 0;
   stats_.maxLevel = 0;
-  for (const auto& e : elements_) {
+  for (const auto& e : sol_.elements_) {
     if (e.isLeaf()) stats_.leaves++;
     stats_.maxLevel = std::max(stats_.maxLevel, e.level);
   }
   stats_.linksFull = stats_.linksPartial = stats_.linksOccluded = 0;
-  for (const auto& l : links_)
+  for (const auto& l : sol_.links_)
     (l.cls == VisClass::Full ? stats_.linksFull
                              : (l.cls == VisClass::Partial ? stats_.linksPartial : stats_.linksOccluded))++;
-  stats_.linkStoreBytes = double(links_.capacity() * sizeof(Link) + linkOffset_.capacity() * sizeof(int));
-  stats_.elementStoreBytes = double(elements_.capacity() * sizeof(Element));
+  stats_.linkStoreBytes = double(sol_.links_.capacity() * sizeof(Link) + sol_.linkOffset_.capacity() * sizeof(int));
+  stats_.elementStoreBytes = double(sol_.elements_.capacity() * sizeof(Element));
 }
 
 } // namespace rg

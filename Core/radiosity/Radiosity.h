@@ -5,6 +5,7 @@
 // [W m^-2 sr^-1] per RGB channel; radiosity is pi times it.
 #include "geometry/Geometry.h"
 #include "scene/Meshing.h"
+#include "radiosity/Solution.h"
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -13,43 +14,11 @@
 
 namespace rg {
 
-class RayScene;
 class ShaftTester;
 
 /// Full: proven unoccluded (all shadow rays passed and the shaft between the two elements is
 /// empty; sub-pairs of a full pair inherit it). Partial: anything else with some ray through.
 /// Occluded: every shadow ray was blocked (an estimate, not a proof).
-enum class VisClass : uint8_t { Full = 0, Partial = 1, Occluded = 2 };
-const char* visClassName(VisClass c);
-
-struct Element {
-  Polygon poly;
-  Vec3 normal{0.0};
-  double area = 0;
-  int patch = -1;      ///< patch it belongs to
-  int parent = -1;     ///< -1 for a patch (level 0)
-  int firstChild = -1; ///< 4 children at firstChild..firstChild+3, or -1 for a leaf
-  int level = 0;
-  RGB rho;             ///< reflectance
-  RGB Le;              ///< emitted radiance
-  RGB L;               ///< radiance of the current solution (leaf: own; inner: area average)
-  RGB Lin;             ///< irradiance gathered over this element's own links, /pi (radiance units)
-  bool isLeaf() const { return firstChild < 0; }
-};
-
-/// A link carries light from `source` to `receiver`:  Lin_receiver += F * vis * L_source,
-/// where F = F(receiver -> source) is the unoccluded form factor.
-struct Link {
-  int32_t receiver = -1;
-  int32_t source = -1;
-  double F = 0;        ///< unoccluded form factor receiver -> source
-  float Fspread = 0;   ///< max - min of the point form factor over the receiver's quadrature points
-  float vis = 0;       ///< visibility estimate in [0,1] (geometry-weighted fraction of rays)
-  VisClass cls = VisClass::Occluded;
-  uint8_t rays = 0;    ///< shadow rays cast for it (0 if the class was inherited)
-  double transport() const { return F * double(vis); }
-};
-
 struct RadiosityOptions {
   /// Refine a link when its error estimate pi*max_c(L_source)*A_receiver*dF exceeds eps times
   /// the total emitted power (so eps is scale-free). With Oracle::BFA, dF = F (Hanrahan et al.'s
@@ -99,14 +68,14 @@ public:
   /// Throws rg::Error on inconsistent data.
   void restore(std::vector<Element> elements, std::vector<Link> links);
 
-  const std::vector<Element>& elements() const { return elements_; }
-  const std::vector<Link>& links() const { return links_; }
+  /// The solution (complete after solve() or restore()).
+  const RadiositySolution& solution() const { return sol_; }
+  const std::vector<Element>& elements() const { return sol_.elements(); }
+  const std::vector<Link>& links() const { return sol_.links(); }
   /// Links whose receiver is element e (CSR, valid after solve()).
-  std::pair<const Link*, const Link*> linksOf(int e) const {
-    return {links_.data() + linkOffset_[e], links_.data() + linkOffset_[e + 1]};
-  }
+  std::pair<const Link*, const Link*> linksOf(int e) const { return sol_.linksOf(e); }
   const RadiosityStats& stats() const { return stats_; }
-  const RayScene& rayScene() const { return *rays_; }
+  const RayScene& rayScene() const { return sol_.rayScene(); }
   const RadiosityOptions& options() const { return opt_; }
   const PatchMesh& mesh() const { return mesh_; }
   int patchSourceFace(int patch) const { return mesh_.patches[patch].sourceFace; }
@@ -121,17 +90,13 @@ private:
   void evaluateLink(Link& l) const;
   void subdivide(int e);
   RGB pushPull(int e, const RGB& down);
-  void buildCSR();
   void solveSystem();
   bool report(double f, const char* phase);
 
   const PatchMesh& mesh_;
   RadiosityOptions opt_;
-  std::unique_ptr<RayScene> rays_;
+  RadiositySolution sol_;  ///< the elements, links and ray scene being solved
   std::unique_ptr<ShaftTester> shaft_;
-  std::vector<Element> elements_;
-  std::vector<Link> links_;
-  std::vector<int> linkOffset_;
   RadiosityStats stats_;
   double minArea_ = 0;
   double threshold_ = 0;

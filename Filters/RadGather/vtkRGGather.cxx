@@ -15,15 +15,15 @@
 
 #include <memory>
 
-/// The solver restored from the two inputs, kept while they are unchanged. The mesh must
-/// outlive the solver (the solver keeps a reference to it).
+/// The radiosity solution restored from the two inputs (no solver is built), kept while they
+/// are unchanged. The mesh must outlive the solution (it keeps a reference to it).
 struct vtkRGGatherCache
 {
   vtkMTimeType hierarchyTime = 0, linksTime = 0;
   vtkPolyData* hierarchy = nullptr;
   vtkPolyData* links = nullptr;
   rg::PatchMesh mesh;
-  std::unique_ptr<rg::RadiositySolver> solver;
+  std::unique_ptr<rg::RadiositySolution> solution;
 };
 
 vtkStandardNewMacro(vtkRGGather);
@@ -128,18 +128,15 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     {
       throw rg::Error("gather: needs the element hierarchy (port 0) and the links (port 1)");
     }
-    if (!c.solver || c.hierarchy != hierarchy || c.links != links ||
+    if (!c.solution || c.hierarchy != hierarchy || c.links != links ||
       c.hierarchyTime != hierarchy->GetMTime() || c.linksTime != links->GetMTime())
     {
-      c.solver.reset();
+      c.solution.reset();
       std::vector<rg::Element> elements;
       std::vector<rg::Link> ls;
       rgvtk::polyDataToSolution(hierarchy, links, c.mesh, elements, ls);
-      rg::RadiosityOptions ro;
-      ro.threads = this->Threads;
-      auto solver = std::make_unique<rg::RadiositySolver>(c.mesh, ro);
-      solver->restore(std::move(elements), std::move(ls));
-      c.solver = std::move(solver);
+      c.solution = std::make_unique<rg::RadiositySolution>(
+        rg::RadiositySolution::restore(c.mesh, std::move(elements), std::move(ls)));
       c.hierarchy = hierarchy;
       c.links = links;
       c.hierarchyTime = hierarchy->GetMTime();
@@ -182,7 +179,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     rgvtk::Progress progress(this, 0.02, 0.98);
     go.progress = [&progress](double f) { return progress(f); };
 
-    rg::Gatherer gatherer(*c.solver, go);
+    rg::Gatherer gatherer(*c.solution, go);
     const rg::Image img = gatherer.render();
     rgvtk::imageToVtk(img, output);
   }

@@ -4,7 +4,7 @@
  *
  * Inputs: port 0 the element hierarchy (vtkRGRadiosity output port 2), port 1 the links
  * (vtkRGRadiosity output port 1), either straight from the filter or read back from files.
- * The solver is rebuilt from them with rg::RadiositySolver::restore and kept while the inputs
+ * The solution is rebuilt from them with rg::RadiositySolution::restore (no solver) and kept while the inputs
  * do not change, so a new camera or sample count re-runs the gather only.
  *
  * Output: a Width x Height vtkImageData (spacing 1, origin 0, first row = bottom of the
@@ -163,7 +163,7 @@ public:
   /// Includes the vtkCamera's modification time.
   vtkMTimeType GetMTime() override;
 
-  /// Times the solver was rebuilt from the inputs (restore), for tests and diagnostics.
+  /// Times the solution was rebuilt from the inputs (restore), for tests and diagnostics.
   vtkGetMacro(RestoreCount, int);
 
 protected:

@@ -366,3 +366,28 @@ TEST(Gather, FurnaceAtAnyScaleAndPosition) {
     }
   }
 }
+
+// The gather takes a solution, not a solver: a solution restored from the solver's elements and
+// links (as the VTK pipeline and files do, with no solver built) renders the identical image.
+TEST(GatherSolution, RestoredSolutionRendersTheSameImage) {
+  PatchMesh mesh = meshScene(loadScene(RG_DATA_DIR "/cornell_box.obj"));
+  RadiositySolver s(mesh, RadiosityOptions());
+  s.solve();
+  RadiositySolution restored = RadiositySolution::restore(mesh, s.elements(), s.links());
+  EXPECT_EQ(restored.elements().size(), s.elements().size());
+  EXPECT_EQ(restored.links().size(), s.links().size());
+  for (const char* e : {"links", "nee", "gouraud"}) {
+    GatherOptions o = opts(e, Method::D);
+    o.width = 24;
+    o.height = 20;
+    o.spp = 4;
+    Image a = Gatherer(s, o).render();
+    Image b = Gatherer(restored, o).render();
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    for (size_t i = 0; i < a.rgb.size(); ++i) ASSERT_EQ(a.rgb[i], b.rgb[i]) << e << " value " << i;
+  }
+  // and bad data is refused, with no solver involved
+  std::vector<Element> el = s.elements();
+  el[0].parent = 3;
+  EXPECT_THROW(RadiositySolution::restore(mesh, el, s.links()), Error);
+}
