@@ -40,7 +40,30 @@ std::string at(const std::string& file, int line) {
   throw Error(at(file, line) + msg, kind);
 }
 
-std::string squote(std::string_view s) { return "'" + std::string(s) + "'"; }
+/// Largest coordinate magnitude accepted: its fourth power (form factor kernels) stays finite.
+constexpr double kMaxCoordinate = 1e60;
+
+// A token for a message, quoted: bytes outside printable ASCII are written as \xHH (a binary
+// file must not print its bytes back to the terminal), and long tokens are cut at `max` bytes
+// (file paths are not cut: squotePath).
+std::string squote(std::string_view s, size_t max = 40) {
+  static const char* hex = "0123456789abcdef";
+  std::string out = "'";
+  const size_t n = std::min<size_t>(s.size(), max);
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (s.size() > n) out += "...";
+  return out + "'";
+}
+std::string squotePath(std::string_view s) { return squote(s, std::string_view::npos); }
 
 std::string fmt(double x) {
   std::ostringstream os;
@@ -59,12 +82,12 @@ bool isFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) &
 std::string readFile(const std::string& path, const std::string& context, const std::string& what) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
-    throw Error(context + "cannot open " + what + squote(path) + ": is a directory", ErrorKind::IO);
+    throw Error(context + "cannot open " + what + squotePath(path) + ": is a directory", ErrorKind::IO);
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) {
     const int e = errno;
-    throw Error(context + "cannot open " + what + squote(path) + ": " +
+    throw Error(context + "cannot open " + what + squotePath(path) + ": " +
                 (e ? std::strerror(e) : "unknown error"), ErrorKind::IO);
   }
   std::string text;
@@ -75,7 +98,7 @@ std::string readFile(const std::string& path, const std::string& context, const 
   const int e = errno;
   std::fclose(f);
   if (bad)
-    throw Error(context + "cannot read " + what + squote(path) + ": " +
+    throw Error(context + "cannot read " + what + squotePath(path) + ": " +
                 (e ? std::strerror(e) : "read error"), ErrorKind::IO);
   return text;
 }
@@ -452,7 +475,12 @@ void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre)
         fail(file, line, "v needs 3 coordinates (optionally followed by 3 colour values), got " +
                              std::to_string(n) + (n == 1 ? " value" : " values"));
       Vec3 p;
-      for (int i = 0; i < 3; ++i) p[i] = number(file, line, toks[1 + i], "coordinate");
+      for (int i = 0; i < 3; ++i) {
+        p[i] = number(file, line, toks[1 + i], "coordinate");
+        if (!(std::fabs(p[i]) <= kMaxCoordinate))
+          fail(file, line, "coordinate " + squote(toks[1 + i]) + " is too large: |x| must be at most 1e60 "
+                           "(areas and squared distances of larger scenes overflow double precision)");
+      }
       for (size_t i = 4; i <= n; ++i) number(file, line, toks[i], "colour value");
       if (pre.counts[0] == INT_MAX) fail(file, line, "too many vertices");
       pre.vertices.push_back(p);
@@ -535,6 +563,10 @@ void validateScene(const Scene& scene) {
     if (!isFinite(scene.vertices[i]))
       throw Error(src + ": vertex " + std::to_string(i) + " has a non-finite coordinate " +
                   fmt(scene.vertices[i]));
+    else if (!(std::fmax(std::fabs(scene.vertices[i].x), std::fmax(std::fabs(scene.vertices[i].y),
+                                                                    std::fabs(scene.vertices[i].z))) <= kMaxCoordinate))
+      throw Error(src + ": vertex " + std::to_string(i) + " has a coordinate above 1e60 " + fmt(scene.vertices[i]) +
+                  " (areas and squared distances would overflow double precision)");
 
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];

@@ -543,3 +543,30 @@ TEST(SceneIO, LoadSceneDispatchesByExtension) {
     }
   }
 }
+
+// Coordinates whose areas would overflow are refused where they are written, and said so (not
+// "degenerate (zero area)" after an overflow); the largest accepted magnitude still loads.
+TEST(SceneIOErrors, CoordinatesTooLarge) {
+  TempDir d;
+  const std::string big = d.write("big.obj", "v 1e308 0 0\nv 0 1e308 0\nv -1e308 -1e308 0\nf 1 2 3\n");
+  expectContains(loadError(big), {"big.obj:1:", "too large", "1e60"});
+  const std::string ok = d.write("ok.obj", "v 1e59 0 0\nv 0 1e59 0\nv 0 0 1e59\nf 1 2 3\n");
+  rg::Scene s = rg::loadObj(ok);
+  EXPECT_EQ(s.faces.size(), 1u);
+  EXPECT_GT(rg::meshScene(s).totalArea(), 0.0);  // finite and positive
+}
+
+// A binary file is an error whose message is printable ASCII and short: its bytes are escaped
+// (\xHH) and long tokens cut, never echoed to the terminal.
+TEST(SceneIOErrors, RandomBytesGiveAPrintableMessage) {
+  TempDir d;
+  std::mt19937 rng(12345);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::string bytes(4096, '\0');
+    for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
+    const std::string msg = loadError(d.write("rand" + std::to_string(trial) + ".obj", bytes));
+    ASSERT_FALSE(msg.empty()) << trial;
+    for (char c : msg) ASSERT_TRUE(c >= 0x20 && c < 0x7f) << trial << ": byte " << int(static_cast<unsigned char>(c));
+    EXPECT_LT(msg.size(), 400u) << msg;
+  }
+}
