@@ -10,6 +10,7 @@
 #include "scene/SceneExport.h"
 #include "io/Stats.h"
 #include "io/VtpWriter.h"
+#include "io/SolutionFile.h"
 #include "gather/Estimator.h"
 
 #include <CLI/CLI.hpp>
@@ -44,6 +45,7 @@ struct CommonArgs {
 
 struct SolveArgs {
   std::string out = "elements.vtp";
+  std::string solution;
   std::string links;
   std::string stats;
 };
@@ -53,6 +55,7 @@ struct RenderArgs {
   std::string png;  // default: out with .png
   std::string stats;
   std::string elements;
+  std::string solution;        // render this saved solution instead of solving
   std::vector<double> camera;  // 10 numbers
   std::vector<int> size{256, 256};
   std::string estimator = "links", method = "B", colour = "balance";
@@ -128,8 +131,9 @@ int runSolve(CommonArgs& c, SolveArgs& a) {
   Solved s;
   loadAndSolve(c, progress, s);
   auto t = Clock::now();
-  if (!a.out.empty()) { rg::writeElementsVtp(a.out, *s.solver); s.rep.elementsFile = a.out; }
-  if (!a.links.empty()) { rg::writeLinksVtp(a.links, *s.solver); s.rep.linksFile = a.links; }
+  if (!a.out.empty()) { rg::writeElementsVtp(a.out, s.solver->solution()); s.rep.elementsFile = a.out; }
+  if (!a.links.empty()) { rg::writeLinksVtp(a.links, s.solver->solution()); s.rep.linksFile = a.links; }
+  if (!a.solution.empty()) rg::writeSolution(a.solution, s.solver->solution());
   s.rep.timeWrite = since(t);
   s.rep.statsFile = a.stats;
   if (!a.stats.empty()) rg::writeTextFile(a.stats, rg::statsJson(s.rep));
@@ -154,7 +158,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   go.height = a.size[1];
   ProgressLine progress(!c.quiet);
   Solved s;
-  loadAndSolve(c, progress, s, [&](const rg::Scene& scene) {
+  auto checkOptions = [&](const rg::Scene& scene) {
     if (!a.camera.empty()) {
       if (a.camera.size() != 10) throw rg::Error("--camera takes 10 numbers: eye(3) target(3) up(3) fovy");
       for (double v : a.camera)
@@ -169,9 +173,29 @@ int runRender(CommonArgs& c, RenderArgs& a) {
       throw rg::Error("the scene has no camera: give --camera");
     }
     rg::Gatherer::validate(go);
-  });
+  };
+  rg::LoadedSolution loaded;  // --solution: read, not solved
+  rg::RadiosityStats loadedStats;
+  const rg::RadiositySolution* solution = nullptr;
+  if (a.solution.empty()) {
+    loadAndSolve(c, progress, s, checkOptions);
+    solution = &s.solver->solution();
+  } else {
+    s.rep.scene = c.scene;
+    s.rep.threads = c.ro.threads > 0 ? c.ro.threads : tbb::info::default_concurrency();
+    auto t = Clock::now();
+    s.scene = rg::loadScene(c.scene);  // its camera
+    checkOptions(s.scene);
+    loaded = rg::readSolution(a.solution);
+    s.rep.timeLoad = since(t);
+    loadedStats = rg::statsOf(*loaded.solution);
+    s.rep.mesh = &loaded.mesh->report;
+    s.rep.radiosity = &loadedStats;
+    s.rep.options = &c.ro;
+    solution = loaded.solution.get();
+  }
   go.progress = [&](double f) { return progress(f, "gather"); };
-  rg::Gatherer g(*s.solver, go);
+  rg::Gatherer g(*solution, go);
   rg::Image img = g.render();
   auto t = Clock::now();
   rg::writeExr(a.out, img);
@@ -179,7 +203,7 @@ int runRender(CommonArgs& c, RenderArgs& a) {
   if (png.empty()) png = std::filesystem::path(a.out).replace_extension(".png").string();
   double ev = std::isfinite(a.exposure) ? a.exposure : rg::autoExposure(img);
   if (png != "none") rg::writePng(png, img, ev);
-  if (!a.elements.empty()) rg::writeElementsVtp(a.elements, *s.solver);
+  if (!a.elements.empty()) rg::writeElementsVtp(a.elements, *solution);
   s.rep.timeWrite = since(t);
 
   rg::GatherReport gr{&g.options(), &g.stats(), &g.estimator(), a.out, png};
@@ -236,6 +260,8 @@ int main(int argc, char** argv) {
   addCommon(solve, common);
   solve->add_option("--out", sa.out, "elements .vtp (empty: none)")->capture_default_str();
   solve->add_option("--links", sa.links, "links .vtp (lines receiver -> source)");
+  solve->add_option("--solution", sa.solution,
+                    "the whole solution (.vtm with its hierarchy and links .vtp), for render --solution and VTK");
   solve->add_option("--stats", sa.stats, "stats .json with every figure of the report");
 
   auto* render = app.add_subcommand("render", "Solve, then final-gather an image per pixel");
@@ -245,6 +271,8 @@ int main(int argc, char** argv) {
   render->add_option("--exposure", ra.exposure, "preview exposure in stops (default: automatic)");
   render->add_option("--stats", ra.stats, "stats .json");
   render->add_option("--elements", ra.elements, "also write the elements .vtp");
+  render->add_option("--solution", ra.solution,
+                     "render this solution (.vtm from solve --solution) instead of solving; the scene gives the camera");
   render->add_option("--camera", ra.camera, "eye(3) target(3) up(3) fovy (default: the scene's)")->expected(10);
   render->add_option("--size", ra.size, "image width and height")->expected(2)->capture_default_str();
   render->add_option("--spp", ra.spp, "samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();

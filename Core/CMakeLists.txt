@@ -13,6 +13,7 @@ set(RG_CORE_SOURCES
   radiosity/Solution.cpp
   io/VtpWriter.cpp
   io/Stats.cpp
+  io/SolutionFile.cpp
   sampling/Sampling.cpp
   io/Image.cpp
   gather/Gather.cpp

@@ -1,6 +1,6 @@
 #include "io/VtpWriter.h"
 #include "Error.h"
-#include "radiosity/Radiosity.h"
+#include "radiosity/Solution.h"
 
 #include <cstdio>
 #include <fstream>
@@ -34,7 +34,7 @@ void finish(std::ofstream& f, const std::string& path) {
 }
 } // namespace
 
-void writeElementsVtp(const std::string& path, const RadiositySolver& s) {
+void writeElementsVtp(const std::string& path, const RadiositySolution& s) {
   const auto& el = s.elements();
   std::vector<int> leaves;
   for (size_t i = 0; i < el.size(); ++i)
@@ -78,7 +78,7 @@ void writeElementsVtp(const std::string& path, const RadiositySolver& s) {
   finish(f, path);
 }
 
-void writeLinksVtp(const std::string& path, const RadiositySolver& s) {
+void writeLinksVtp(const std::string& path, const RadiositySolution& s) {
   const auto& el = s.elements();
   const auto& ln = s.links();
   auto f = openOut(path);

@@ -5,10 +5,10 @@
 #include <string>
 
 namespace rg {
-class RadiositySolver;
+class RadiositySolution;
 /// Throws rg::Error if the file cannot be written.
-void writeElementsVtp(const std::string& path, const RadiositySolver& solver);
+void writeElementsVtp(const std::string& path, const RadiositySolution& solution);
 /// Links as line cells from receiver centroid to source centroid, with FormFactor,
 /// Visibility, VisClass, Receiver and Source cell arrays.
-void writeLinksVtp(const std::string& path, const RadiositySolver& solver);
+void writeLinksVtp(const std::string& path, const RadiositySolution& solution);
 } // namespace rg

@@ -375,4 +375,27 @@ void RadiositySolver::solve() {
   stats_.elementStoreBytes = double(sol_.elements_.capacity() * sizeof(Element));
 }
 
+RadiosityStats statsOf(const RadiositySolution& sol) {
+  RadiosityStats st;
+  st.patches = sol.patches();
+  st.elements = static_cast<int>(sol.elements().size());
+  st.links = static_cast<int>(sol.links().size());
+  for (const Element& e : sol.elements()) {
+    st.leaves += e.isLeaf();
+    st.maxLevel = std::max(st.maxLevel, e.level);
+    if (e.parent < 0) st.emittedPower += kPi * e.Le.sum() * e.area;
+    if (e.isLeaf()) st.totalPower += kPi * e.L.sum() * e.area;
+  }
+  for (const Link& l : sol.links()) {
+    st.linksFull += l.cls == VisClass::Full;
+    st.linksPartial += l.cls == VisClass::Partial;
+    st.linksOccluded += l.cls == VisClass::Occluded;
+  }
+  st.hasEmitter = st.emittedPower > 0;
+  st.linkStoreBytes = double(sol.links().size() * sizeof(Link));
+  st.elementStoreBytes = double(sol.elements().size() * sizeof(Element));
+  st.converged = true;
+  return st;
+}
+
 } // namespace rg

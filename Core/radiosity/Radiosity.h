@@ -15,6 +15,9 @@
 namespace rg {
 
 class ShaftTester;
+struct RadiosityStats;
+/// The figures of a solution that was restored rather than solved (counts, stores, powers).
+RadiosityStats statsOf(const RadiositySolution& s);
 
 /// Full: proven unoccluded (all shadow rays passed and the shaft between the two elements is
 /// empty; sub-pairs of a full pair inherit it). Partial: anything else with some ray through.

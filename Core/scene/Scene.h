@@ -3,6 +3,8 @@
 #include "geometry/Geometry.h"
 #include <string>
 #include <vector>
+#include <array>
+#include <map>
 #include <optional>
 
 namespace rg {
@@ -11,6 +13,27 @@ struct Material {
   std::string name;
   RGB reflectance;  ///< Kd, diffuse reflectance, each channel in [0,1)
   RGB emission;     ///< Ke, emitted radiance [W m^-2 sr^-1], each channel >= 0
+};
+
+/// One Material per distinct (reflectance, emission), appended to `out` in first-use order and
+/// named material0, material1, ...: how a scene or mesh rebuilt from arrays (the VTK filters, a
+/// saved solution) gets its materials back.
+class MaterialInterner {
+public:
+  explicit MaterialInterner(std::vector<Material>& out) : out_(out) {}
+  int operator()(const RGB& reflectance, const RGB& emission) {
+    const std::array<double, 6> key{reflectance.r, reflectance.g, reflectance.b, emission.r, emission.g, emission.b};
+    auto it = index_.find(key);
+    if (it != index_.end()) return it->second;
+    const int id = static_cast<int>(out_.size());
+    out_.push_back({"material" + std::to_string(id), reflectance, emission});
+    index_.emplace(key, id);
+    return id;
+  }
+
+private:
+  std::vector<Material>& out_;
+  std::map<std::array<double, 6>, int> index_;
 };
 
 struct Camera {

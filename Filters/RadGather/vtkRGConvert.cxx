@@ -1,6 +1,7 @@
 #include "vtkRGConvert.h"
 
 #include "Error.h"
+#include "io/SolutionFile.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
@@ -196,20 +197,7 @@ rg::Scene polyDataToScene(vtkPolyData* in, bool useArrays, const double defRho[3
   const rg::RGB dRho(defRho[0], defRho[1], defRho[2]);
   const rg::RGB dLe(defLe[0], defLe[1], defLe[2]);
 
-  std::map<std::array<double, 6>, int> matIndex;
-  auto material = [&](const rg::RGB& r, const rg::RGB& e) {
-    std::array<double, 6> key{r.r, r.g, r.b, e.r, e.g, e.b};
-    auto it = matIndex.find(key);
-    if (it != matIndex.end()) return it->second;
-    const int id = static_cast<int>(s.materials.size());
-    rg::Material m;
-    m.name = "material" + std::to_string(id);
-    m.reflectance = r;
-    m.emission = e;
-    s.materials.push_back(m);
-    matIndex.emplace(key, id);
-    return id;
-  };
+  rg::MaterialInterner material(s.materials);
 
   skipped = static_cast<int>(in->GetNumberOfVerts() + in->GetNumberOfLines() + in->GetNumberOfStrips());
   const vtkIdType first = in->GetNumberOfVerts() + in->GetNumberOfLines();
@@ -271,7 +259,7 @@ rg::PatchMesh polyDataToPatches(vtkPolyData* in) {
   vtkDataArray* nrm = cellArray(in, "Normals", 3, false);
   vtkDataArray* src = cellArray(in, "SourceFace", 1, false);
   rg::PatchMesh m;
-  std::map<std::array<double, 6>, int> matIndex;
+  rg::MaterialInterner material(m.materials);
   for (vtkIdType i = 0; i < n; ++i) {
     rg::Patch p;
     p.poly = readPolygon(in, i);
@@ -286,21 +274,11 @@ rg::PatchMesh polyDataToPatches(vtkPolyData* in) {
     if (!(p.area > 0) || !(glm::length(p.normal) > 0.5))
       throw rg::Error("radiosity: patch " + std::to_string(i) + " is degenerate");
     const rg::RGB r = getRGB(rho, i), e = getRGB(le, i);
-    std::array<double, 6> key{r.r, r.g, r.b, e.r, e.g, e.b};
-    auto it = matIndex.find(key);
-    if (it == matIndex.end()) {
-      rg::Material mat;
-      mat.name = "material" + std::to_string(m.materials.size());
-      mat.reflectance = r;
-      mat.emission = e;
-      for (int c = 0; c < 3; ++c) {
-        if (!(r[c] >= 0 && r[c] < 1)) throw rg::Error("radiosity: patch " + std::to_string(i) + ": reflectance must be in [0,1)");
-        if (!(e[c] >= 0) || !std::isfinite(e[c])) throw rg::Error("radiosity: patch " + std::to_string(i) + ": emission must be finite and >= 0");
-      }
-      it = matIndex.emplace(key, static_cast<int>(m.materials.size())).first;
-      m.materials.push_back(mat);
+    for (int c = 0; c < 3; ++c) {
+      if (!(r[c] >= 0 && r[c] < 1)) throw rg::Error("radiosity: patch " + std::to_string(i) + ": reflectance must be in [0,1)");
+      if (!(e[c] >= 0) || !std::isfinite(e[c])) throw rg::Error("radiosity: patch " + std::to_string(i) + ": emission must be finite and >= 0");
     }
-    p.material = it->second;
+    p.material = material(r, e);
     p.sourceFace = src ? static_cast<int>(src->GetComponent(i, 0)) : static_cast<int>(i);
     for (int k = 0; k < p.poly.n; ++k) {
       for (int c = 0; c < 3; ++c)
@@ -401,7 +379,7 @@ void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   writePolygons(out, polys);
   const auto n = static_cast<vtkIdType>(el.size());
   auto eid = ints("ElementId", n), par = ints("Parent", n), fc = ints("FirstChild", n), lev = ints("Level", n),
-       pid = ints("PatchId", n);
+       pid = ints("PatchId", n), sfc = ints("SourceFace", n);
   auto nrm = doubles("Normals", 3, n), area = doubles("Area", 1, n), rho = doubles("Reflectance", 3, n),
        le = doubles("Emission", 3, n), L = doubles("Radiance", 3, n), Lin = doubles("Irradiance", 3, n),
        B = doubles("Radiosity", 3, n);
@@ -412,6 +390,7 @@ void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
     fc->SetValue(i, e.firstChild);
     lev->SetValue(i, e.level);
     pid->SetValue(i, e.patch);
+    sfc->SetValue(i, s.patchSourceFace(e.patch));
     nrm->SetTuple3(i, e.normal.x, e.normal.y, e.normal.z);
     area->SetValue(i, e.area);
     setRGB(rho, i, e.rho);
@@ -421,7 +400,7 @@ void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
     setRGB(B, i, e.L * rg::kPi);
   }
   vtkCellData* cd = out->GetCellData();
-  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{eid, par, fc, lev, pid, area, rho, le, L, Lin, B})
+  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{eid, par, fc, lev, pid, sfc, area, rho, le, L, Lin, B})
     cd->AddArray(a);
   cd->SetNormals(nrm);
 }
@@ -446,7 +425,6 @@ void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
 
   elements.assign(static_cast<size_t>(n), rg::Element{});
   mesh = rg::PatchMesh{};
-  std::map<std::array<double, 6>, int> matIndex;
   for (vtkIdType i = 0; i < n; ++i) {
     if (eid && static_cast<vtkIdType>(eid->GetComponent(i, 0)) != i)
       throw rg::Error("gather: the element hierarchy is not in ElementId order (cell " + std::to_string(i) + ")");
@@ -469,30 +447,12 @@ void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
     }
     e.area = area ? area->GetComponent(i, 0) : e.poly.area();
   }
-  // The patches are the level-0 elements, which come first and in order.
-  for (vtkIdType i = 0; i < n && elements[i].parent < 0; ++i) {
-    const rg::Element& e = elements[i];
-    if (e.patch != i) throw rg::Error("gather: level-0 element " + std::to_string(i) + " has PatchId " + std::to_string(e.patch));
-    rg::Patch p;
-    p.poly = e.poly;
-    p.normal = e.normal;
-    p.area = e.area;
-    p.sourceFace = static_cast<int>(i);
-    std::array<double, 6> key{e.rho.r, e.rho.g, e.rho.b, e.Le.r, e.Le.g, e.Le.b};
-    auto it = matIndex.find(key);
-    if (it == matIndex.end()) {
-      rg::Material mat;
-      mat.name = "material" + std::to_string(mesh.materials.size());
-      mat.reflectance = e.rho;
-      mat.emission = e.Le;
-      it = matIndex.emplace(key, static_cast<int>(mesh.materials.size())).first;
-      mesh.materials.push_back(mat);
-    }
-    p.material = it->second;
-    for (int k = 0; k < p.poly.n; ++k) mesh.bounds.extend(p.poly.v[k]);
-    mesh.patches.push_back(p);
-  }
-  mesh.report.patches = static_cast<int>(mesh.patches.size());
+  // The patches are the level-0 elements, which come first and in order (Core: the one
+  // definition of how a restored solution's mesh is rebuilt).
+  std::vector<int> sourceFace;
+  if (vtkDataArray* sf = cellArray(h, "SourceFace", 1, false))
+    for (vtkIdType i = 0; i < n; ++i) sourceFace.push_back(static_cast<int>(sf->GetComponent(i, 0)));
+  mesh = rg::meshOfElements(elements, sourceFace);
 
   if (lk->GetNumberOfCells() != lk->GetNumberOfLines())
     throw rg::Error("gather: the links must be line cells only");

@@ -39,7 +39,7 @@ set(rg_pyenv
   "RG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "RG_BUILD_DIR=${CMAKE_BINARY_DIR}"
   "RG_XVFB_RUN=${RG_XVFB_RUN}")
-foreach(t IN ITEMS filters image_compare progress pyvista registry options_surface)
+foreach(t IN ITEMS filters image_compare progress pyvista registry options_surface solution_file)
   add_test(NAME Python.${t}
     COMMAND ${RG_SYSTEM_PYTHON} -m pytest -q -rs -p no:cacheprovider ${rg_pytests}/test_${t}.py)
   set_tests_properties(Python.${t} PROPERTIES ENVIRONMENT "${rg_pyenv}" TIMEOUT 600)

@@ -26,7 +26,7 @@ MAP = {
     "size": ("Gather", ("Width", "Height")), "camera": ("Gather", ("Eye", "Target", "Up", "FovY")),
     # files and terminal: writers and the pipeline do these in VTK
     "scene": None, "quiet": None, "out": None, "png": None, "exposure": None, "stats": None, "elements": None,
-    "links": None,
+    "links": None, "solution": None,  # in VTK: vtkXMLMultiBlockDataReader reads the .vtm
 }
 ENUMS = {"oracle": ["bfa", "spread"], "method": ["A", "B", "C", "D"], "colour": ["sum", "balance"]}
 

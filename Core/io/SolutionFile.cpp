@@ -1,0 +1,313 @@
+#include "io/SolutionFile.h"
+#include "Error.h"
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+namespace rg {
+namespace fs = std::filesystem;
+namespace {
+
+// ---- writing ------------------------------------------------------------------------------------
+
+struct Out {
+  explicit Out(const std::string& p) : path(p), f(p) {
+    if (!f) throw Error("cannot write '" + path + "'", ErrorKind::IO);
+  }
+  void done() {
+    f.flush();
+    if (!f) throw Error("error while writing '" + path + "'", ErrorKind::IO);
+  }
+  std::string path;
+  std::ofstream f;
+};
+
+template <class Fn>
+void array(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
+  o << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
+    << "\" format=\"ascii\">\n";
+  char buf[40];
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < comps; ++c) {
+      std::snprintf(buf, sizeof buf, "%.17g ", double(value(i, c)));
+      o << buf;
+    }
+    o << '\n';
+  }
+  o << "        </DataArray>\n";
+}
+
+const char* kHeader =
+    "<?xml version=\"1.0\"?>\n"
+    "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+    "  <PolyData>\n";
+const char* kFooter = "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+
+void writeHierarchy(const std::string& path, const RadiositySolution& s) {
+  const auto& el = s.elements();
+  size_t npts = 0;
+  for (const auto& e : el) npts += size_t(e.poly.n);
+  Out o(path);
+  o.f << kHeader << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << el.size() << "\">\n"
+      << "      <Points>\n";
+  std::vector<const Vec3*> pts;
+  pts.reserve(npts);
+  for (const auto& e : el)
+    for (int k = 0; k < e.poly.n; ++k) pts.push_back(&e.poly.v[k]);
+  array(o.f, "Float64", "Points", 3, pts.size(), [&](size_t i, int c) { return (*pts[i])[c]; });
+  o.f << "      </Points>\n      <Polys>\n";
+  array(o.f, "Int64", "connectivity", 1, npts, [&](size_t i, int) { return double(i); });
+  std::vector<int64_t> offs;
+  int64_t acc = 0;
+  for (const auto& e : el) offs.push_back(acc += e.poly.n);
+  array(o.f, "Int64", "offsets", 1, offs.size(), [&](size_t i, int) { return double(offs[i]); });
+  o.f << "      </Polys>\n      <CellData Scalars=\"Radiosity\" Normals=\"Normals\">\n";
+  const size_t n = el.size();
+  array(o.f, "Int32", "ElementId", 1, n, [&](size_t i, int) { return double(i); });
+  array(o.f, "Int32", "Parent", 1, n, [&](size_t i, int) { return el[i].parent; });
+  array(o.f, "Int32", "FirstChild", 1, n, [&](size_t i, int) { return el[i].firstChild; });
+  array(o.f, "Int32", "Level", 1, n, [&](size_t i, int) { return el[i].level; });
+  array(o.f, "Int32", "PatchId", 1, n, [&](size_t i, int) { return el[i].patch; });
+  array(o.f, "Int32", "SourceFace", 1, n, [&](size_t i, int) { return s.patchSourceFace(el[i].patch); });
+  array(o.f, "Float64", "Normals", 3, n, [&](size_t i, int c) { return el[i].normal[c]; });
+  array(o.f, "Float64", "Area", 1, n, [&](size_t i, int) { return el[i].area; });
+  array(o.f, "Float64", "Reflectance", 3, n, [&](size_t i, int c) { return el[i].rho[c]; });
+  array(o.f, "Float64", "Emission", 3, n, [&](size_t i, int c) { return el[i].Le[c]; });
+  array(o.f, "Float64", "Radiance", 3, n, [&](size_t i, int c) { return el[i].L[c]; });
+  array(o.f, "Float64", "Irradiance", 3, n, [&](size_t i, int c) { return el[i].Lin[c]; });
+  array(o.f, "Float64", "Radiosity", 3, n, [&](size_t i, int c) { return kPi * el[i].L[c]; });
+  o.f << "      </CellData>\n" << kFooter;
+  o.done();
+}
+
+void writeLinks(const std::string& path, const RadiositySolution& s) {
+  const auto& el = s.elements();
+  const auto& ln = s.links();
+  Out o(path);
+  o.f << kHeader << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size() << "\">\n"
+      << "      <Points>\n";
+  array(o.f, "Float64", "Points", 3, 2 * ln.size(), [&](size_t i, int c) {
+    const Link& l = ln[i / 2];
+    return el[i % 2 == 0 ? l.receiver : l.source].poly.centroid()[c];
+  });
+  o.f << "      </Points>\n      <Lines>\n";
+  array(o.f, "Int64", "connectivity", 1, 2 * ln.size(), [&](size_t i, int) { return double(i); });
+  array(o.f, "Int64", "offsets", 1, ln.size(), [&](size_t i, int) { return double(2 * i + 2); });
+  o.f << "      </Lines>\n      <CellData>\n";
+  const size_t m = ln.size();
+  array(o.f, "Float64", "FormFactor", 1, m, [&](size_t i, int) { return ln[i].F; });
+  array(o.f, "Float32", "FormFactorSpread", 1, m, [&](size_t i, int) { return ln[i].Fspread; });
+  array(o.f, "Float32", "Visibility", 1, m, [&](size_t i, int) { return ln[i].vis; });
+  array(o.f, "UInt8", "VisClass", 1, m, [&](size_t i, int) { return int(ln[i].cls); });
+  array(o.f, "UInt8", "Rays", 1, m, [&](size_t i, int) { return int(ln[i].rays); });
+  array(o.f, "Int32", "Receiver", 1, m, [&](size_t i, int) { return ln[i].receiver; });
+  array(o.f, "Int32", "Source", 1, m, [&](size_t i, int) { return ln[i].source; });
+  o.f << "      </CellData>\n" << kFooter;
+  o.done();
+}
+
+// ---- reading (our own ascii files) ---------------------------------------------------------------
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error("cannot read '" + path + "'", ErrorKind::IO);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string attribute(const std::string& tag, const std::string& name) {
+  const std::string key = " " + name + "=\"";
+  const size_t a = tag.find(key);
+  if (a == std::string::npos) return {};
+  const size_t b = tag.find('"', a + key.size());
+  return b == std::string::npos ? std::string() : tag.substr(a + key.size(), b - a - key.size());
+}
+
+struct ArrayData {
+  int comps = 1;
+  std::vector<double> v;
+};
+
+// Every ascii DataArray of the file, by name (Points, connectivity, offsets and the cell data).
+std::map<std::string, ArrayData> readArrays(const std::string& path) {
+  const std::string text = slurp(path);
+  if (text.find("<VTKFile type=\"PolyData\"") == std::string::npos)
+    throw Error(path + ": not a VTK XML PolyData file");
+  std::map<std::string, ArrayData> out;
+  size_t pos = 0;
+  while ((pos = text.find("<DataArray", pos)) != std::string::npos) {
+    const size_t end = text.find('>', pos);
+    if (end == std::string::npos) throw Error(path + ": truncated DataArray tag");
+    const std::string tag = text.substr(pos, end - pos);
+    if (attribute(tag, "format") != "ascii")
+      throw Error(path + ": DataArray '" + attribute(tag, "Name") + "' is not ascii (only the files "
+                  "radgather writes can be read here; VTK reads the others)");
+    const size_t close = text.find("</DataArray>", end);
+    if (close == std::string::npos) throw Error(path + ": DataArray without its end tag");
+    ArrayData a;
+    const std::string nc = attribute(tag, "NumberOfComponents");
+    a.comps = nc.empty() ? 1 : std::atoi(nc.c_str());
+    const char* p = text.c_str() + end + 1;
+    const char* q = text.c_str() + close;
+    while (p < q) {
+      char* next = nullptr;
+      errno = 0;
+      const double x = std::strtod(p, &next);
+      if (next == p) {
+        ++p;  // whitespace
+        continue;
+      }
+      if (next > q) break;
+      a.v.push_back(x);
+      p = next;
+    }
+    if (a.comps < 1 || a.v.size() % size_t(a.comps) != 0)
+      throw Error(path + ": DataArray '" + attribute(tag, "Name") + "' has a partial tuple");
+    out[attribute(tag, "Name")] = std::move(a);
+    pos = close;
+  }
+  return out;
+}
+
+const ArrayData& need(const std::map<std::string, ArrayData>& m, const std::string& path, const char* name,
+                      int comps, size_t n) {
+  auto it = m.find(name);
+  if (it == m.end()) throw Error(path + ": no array '" + name + "'");
+  if (it->second.comps != comps || it->second.v.size() != size_t(comps) * n)
+    throw Error(path + ": array '" + std::string(name) + "' has the wrong size");
+  return it->second;
+}
+
+} // namespace
+
+void writeSolution(const std::string& path, const RadiositySolution& s) {
+  const fs::path p(path);
+  const std::string stem = p.stem().string();
+  const fs::path dir = p.parent_path();
+  const std::string h = stem + "_hierarchy.vtp", l = stem + "_links.vtp";
+  writeHierarchy((dir / h).string(), s);
+  writeLinks((dir / l).string(), s);
+  Out o(path);
+  o.f << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+         "  <vtkMultiBlockDataSet>\n"
+      << "    <DataSet index=\"0\" name=\"Hierarchy\" file=\"" << h << "\"/>\n"
+      << "    <DataSet index=\"1\" name=\"Links\" file=\"" << l << "\"/>\n"
+      << "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
+  o.done();
+}
+
+PatchMesh meshOfElements(const std::vector<Element>& el, const std::vector<int>& sourceFace) {
+  PatchMesh mesh;
+  MaterialInterner material(mesh.materials);
+  for (size_t i = 0; i < el.size() && el[i].parent < 0; ++i) {
+    const Element& e = el[i];
+    if (e.patch != int(i))
+      throw Error("solution: level-0 element " + std::to_string(i) + " has PatchId " + std::to_string(e.patch));
+    Patch p;
+    p.poly = e.poly;
+    p.normal = e.normal;
+    p.area = e.area;
+    p.sourceFace = i < sourceFace.size() ? sourceFace[i] : int(i);
+    p.material = material(e.rho, e.Le);
+    for (int k = 0; k < p.poly.n; ++k) mesh.bounds.extend(p.poly.v[k]);
+    mesh.patches.push_back(p);
+  }
+  if (mesh.patches.empty()) throw Error("solution: no patches (no element without a parent comes first)");
+  mesh.report.patches = int(mesh.patches.size());
+  return mesh;
+}
+
+LoadedSolution readSolution(const std::string& path) {
+  const std::string vtm = slurp(path);
+  auto fileOf = [&](const char* block) {
+    const size_t a = vtm.find(std::string("name=\"") + block + "\"");
+    if (a == std::string::npos) throw Error(path + ": no " + block + " block");
+    const size_t s = vtm.rfind("<DataSet", a);
+    const size_t e = vtm.find('>', a);
+    const std::string f = attribute(vtm.substr(s, e - s), "file");
+    if (f.empty()) throw Error(path + ": the " + std::string(block) + " block names no file");
+    return (fs::path(path).parent_path() / f).string();
+  };
+  const std::string hp = fileOf("Hierarchy"), lp = fileOf("Links");
+  const auto H = readArrays(hp);
+  const auto& off = H.count("offsets") ? H.at("offsets") : need(H, hp, "offsets", 1, 0);
+  const size_t n = off.v.size();
+  const ArrayData& pts = need(H, hp, "Points", 3, H.count("Points") ? H.at("Points").v.size() / 3 : 0);
+  const ArrayData& conn = need(H, hp, "connectivity", 1, H.count("connectivity") ? H.at("connectivity").v.size() : 0);
+  const auto& par = need(H, hp, "Parent", 1, n).v;
+  const auto& fc = need(H, hp, "FirstChild", 1, n).v;
+  const auto& lev = need(H, hp, "Level", 1, n).v;
+  const auto& pid = need(H, hp, "PatchId", 1, n).v;
+  const auto& sf = need(H, hp, "SourceFace", 1, n).v;
+  const auto& nrm = need(H, hp, "Normals", 3, n).v;
+  const auto& area = need(H, hp, "Area", 1, n).v;
+  const auto& rho = need(H, hp, "Reflectance", 3, n).v;
+  const auto& le = need(H, hp, "Emission", 3, n).v;
+  const auto& L = need(H, hp, "Radiance", 3, n).v;
+  const auto& Lin = need(H, hp, "Irradiance", 3, n).v;
+  std::vector<Element> el(n);
+  std::vector<int> sourceFace(n);
+  size_t start = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t stop = size_t(off.v[i]);
+    if (stop < start || stop > conn.v.size() || stop - start < 3 || stop - start > 4)
+      throw Error(hp + ": cell " + std::to_string(i) + " is not a triangle or quad");
+    Element& e = el[i];
+    e.poly.n = int(stop - start);
+    for (int k = 0; k < e.poly.n; ++k) {
+      const size_t v = size_t(conn.v[start + size_t(k)]);
+      if (v >= pts.v.size() / 3) throw Error(hp + ": cell " + std::to_string(i) + " names a missing point");
+      e.poly.v[k] = Vec3(pts.v[3 * v], pts.v[3 * v + 1], pts.v[3 * v + 2]);
+    }
+    start = stop;
+    e.parent = int(par[i]);
+    e.firstChild = int(fc[i]);
+    e.level = int(lev[i]);
+    e.patch = int(pid[i]);
+    e.normal = Vec3(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+    e.area = area[i];
+    for (int c = 0; c < 3; ++c) {
+      e.rho[c] = rho[3 * i + c];
+      e.Le[c] = le[3 * i + c];
+      e.L[c] = L[3 * i + c];
+      e.Lin[c] = Lin[3 * i + c];
+    }
+    sourceFace[i] = int(sf[i]);
+  }
+  const auto K = readArrays(lp);
+  const size_t m = K.count("FormFactor") ? K.at("FormFactor").v.size() : 0;
+  const auto& F = need(K, lp, "FormFactor", 1, m).v;
+  const auto& spread = need(K, lp, "FormFactorSpread", 1, m).v;
+  const auto& vis = need(K, lp, "Visibility", 1, m).v;
+  const auto& cls = need(K, lp, "VisClass", 1, m).v;
+  const auto& rays = need(K, lp, "Rays", 1, m).v;
+  const auto& rec = need(K, lp, "Receiver", 1, m).v;
+  const auto& src = need(K, lp, "Source", 1, m).v;
+  std::vector<Link> links(m);
+  for (size_t i = 0; i < m; ++i) {
+    Link& l = links[i];
+    l.receiver = int32_t(rec[i]);
+    l.source = int32_t(src[i]);
+    l.F = F[i];
+    l.Fspread = float(spread[i]);
+    l.vis = float(vis[i]);
+    if (!(cls[i] >= 0 && cls[i] <= 2)) throw Error(lp + ": link " + std::to_string(i) + " has a bad VisClass");
+    l.cls = VisClass(int(cls[i]));
+    l.rays = uint8_t(rays[i]);
+  }
+  LoadedSolution out;
+  out.mesh = std::make_unique<PatchMesh>(meshOfElements(el, sourceFace));
+  out.solution = std::make_unique<RadiositySolution>(RadiositySolution::restore(*out.mesh, std::move(el), std::move(links)));
+  return out;
+}
+
+} // namespace rg
