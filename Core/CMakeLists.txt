@@ -15,6 +15,8 @@ set(RG_CORE_SOURCES
   io/Stats.cpp
   io/SolutionFile.cpp
   sampling/Sampling.cpp
+  sampling/Random.cpp
+  geometry/SolidAngle.cpp
   io/Image.cpp
   gather/Gather.cpp
   scene/SceneExport.cpp

@@ -1,11 +1,11 @@
 #include "geometry/FormFactor.h"
-#include "sampling/Sampling.h"
+#include "geometry/SolidAngle.h"
 #include <algorithm>
 
 namespace rg {
 
 double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p) {
-  // Lambert's contour formula with horizon clipping lives in Sampling (method D uses it too).
+  // Lambert's contour formula with horizon clipping (geometry/SolidAngle; method D uses it too).
   return std::clamp(pointToPolygonFormFactor(x, nx, p), 0.0, 1.0);
 }
 

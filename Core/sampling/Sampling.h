@@ -1,8 +1,9 @@
 #pragma once
-// Sampling library of the RadGather Core: the random numbers and the sampling routines the
-// per-pixel Monte Carlo final gather (Bekaert, Dutre, Willems 1996) is built from.
+// Sampling library of the RadGather Core: the sampling routines the per-pixel Monte Carlo final
+// gather (Bekaert, Dutre, Willems 1996) is built from. The random numbers (Rng, hashCombine) are
+// in sampling/Random.h, the solid angles and Lambert's formula in geometry/SolidAngle.h; both are
+// included here.
 //
-//  - Rng                  PCG32 (O'Neill 2014), deterministic, with independent streams.
 //  - cosine hemisphere    Malley's method on Shirley-Chiu's concentric disk (stratification
 //                         preserving).
 //  - SphericalTriangle    uniform sampling of the solid angle of a triangle (Arvo 1995),
@@ -13,70 +14,17 @@
 //  - CosineBoxSampler     method C of the paper: cosine-weighted sampling of a (theta,phi) box
 //                         bounding the polygon, with the hit test and the rejection variant.
 //  - AliasTable           Vose's alias method (choosing the term j in O(1), paper eq. 7).
-//  - projectedSolidAngle  Lambert's contour formula, i.e. pi * F(dA_x -> polygon) (method D).
 //
 // Conventions: all directions are unit vectors leaving the point x; solid angles in steradians;
 // all pdfs are with respect to solid angle unless said otherwise. Everything is double precision.
 // Random inputs u are in [0,1); samplers accept u == 1 too (clamped) but never produce NaN.
 #include "geometry/Geometry.h"
+#include "geometry/SolidAngle.h"
+#include "sampling/Random.h"
 #include <cstdint>
 #include <vector>
 
 namespace rg {
-
-// ---------------------------------------------------------------------------------------------
-// Random numbers
-// ---------------------------------------------------------------------------------------------
-
-/// PCG32 (O'Neill 2014, "PCG: A family of simple fast space-efficient statistically good
-/// algorithms for random number generation"): 64-bit LCG state, XSH-RR output permutation.
-/// (seed, stream) follow the reference pcg32_srandom_r, so Rng(42, 54) reproduces the reference
-/// demo's output. Different streams are independent sequences; derive them from ids with
-/// hashCombine (e.g. Rng(hashCombine(pixel, pass), element)).
-struct Rng {
-  static constexpr uint64_t kDefaultSeed = 0x853c49e6748fea9bULL;
-  static constexpr uint64_t kDefaultStream = 0xda3e39cb94b95bdbULL;
-
-  explicit Rng(uint64_t seed = kDefaultSeed, uint64_t stream = kDefaultStream) { setSeed(seed, stream); }
-
-  void setSeed(uint64_t seed, uint64_t stream) {
-    state = 0u;
-    inc = (stream << 1u) | 1u;
-    next();
-    state += seed;
-    next();
-  }
-
-  /// Next 32 uniformly distributed random bits.
-  uint32_t next() {
-    uint64_t old = state;
-    state = old * kMult + inc;
-    uint32_t xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
-    uint32_t rot = static_cast<uint32_t>(old >> 59u);
-    return (xorshifted >> rot) | (xorshifted << ((~rot + 1u) & 31u));
-  }
-
-  /// Uniform double in [0,1) with 53 random bits (two outputs); the largest value is 1 - 2^-53.
-  double uniform() {
-    uint64_t hi = next() >> 5;  // 27 bits
-    uint64_t lo = next() >> 6;  // 26 bits
-    return static_cast<double>((hi << 26) | lo) * 0x1p-53;
-  }
-
-  /// Jump the state forward (or backward, for negative delta) by delta outputs of next() in
-  /// O(log delta) (Brown 1994, "Random number generation with arbitrary strides").
-  void advance(int64_t delta);
-
-  uint64_t state = 0, inc = 1;
-
-private:
-  static constexpr uint64_t kMult = 0x5851f42d4c957f2dULL;
-};
-
-/// Hash two 64-bit values into one (splitmix64 finaliser, Steele et al. 2014), for deriving
-/// seeds and streams from ids. Deterministic, not commutative: hashCombine(a,b) != hashCombine(b,a)
-/// in general.
-uint64_t hashCombine(uint64_t a, uint64_t b);
 
 // ---------------------------------------------------------------------------------------------
 // Cosine-weighted hemisphere
@@ -90,15 +38,8 @@ Vec3 sampleCosineHemisphere(double u1, double u2);
 double cosineHemispherePdf(double cosTheta);
 
 // ---------------------------------------------------------------------------------------------
-// Solid angle of a triangle
+// Spherical triangles
 // ---------------------------------------------------------------------------------------------
-
-/// Solid angle subtended at x by the triangle abc, in [0, 2pi], by Van Oosterom & Strackee
-/// (1983): tan(Omega/2) = |det(A,B,C)| / (|A||B||C| + (A.B)|C| + (A.C)|B| + (B.C)|A|),
-/// A = a - x etc., evaluated with atan2 and with the determinant formed from edge vectors
-/// (a - x).((b - a) x (c - a)), which stays accurate for small or distant triangles.
-/// Returns 0 for degenerate input or x in the triangle's plane; never NaN for finite input.
-double triangleSolidAngle(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Uniform sampling of the solid angle subtended at x by the triangle abc (Arvo 1995,
 /// "Stratified sampling of spherical triangles", SIGGRAPH). Arvo's two steps are kept: u1 picks
@@ -247,23 +188,6 @@ private:
   std::vector<int> alias_;
   double total_ = 0;
 };
-
-// ---------------------------------------------------------------------------------------------
-// Projected solid angle (Lambert), method D
-// ---------------------------------------------------------------------------------------------
-
-/// Projected solid angle of polygon p seen from x with unit normal n: the integral over p's
-/// solid angle of max(cos(theta_x), 0), which equals pi * F(dA_x -> p) for unoccluded p.
-/// Lambert's contour formula (1760): (1/2) * sum_k gamma_k (n . c_k) over the edges of p
-/// clipped to the half-space in front of x's tangent plane (gamma_k the angle the edge subtends at
-/// x, c_k the unit normal of the plane through x and the edge). Returns 0 if x is behind or in
-/// p's plane, if p lies entirely below x's horizon, or for a degenerate p. Result in [0, pi].
-/// Each term is formed from atan2(|P x Q|, P.Q) and (n.(P x Q))/|P x Q| with P x Q evaluated as
-/// P x (Q - P): tiny edges and x very close to p are harmless, and a polygon of size a at
-/// distance r keeps a relative accuracy ~eps r/a (not eps (r/a)^2).
-double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p);
-/// Point-to-polygon form factor F(dA_x -> p) = projectedSolidAngle / pi (unoccluded).
-double pointToPolygonFormFactor(const Vec3& x, const Vec3& n, const Polygon& p);
 
 // ---------------------------------------------------------------------------------------------
 // Method C: cosine-weighted sampling of a (theta, phi) box
