@@ -133,7 +133,7 @@ int runSolve(CommonArgs& c, SolveArgs& a) {
   auto t = Clock::now();
   if (!a.out.empty()) { rg::writeElementsVtp(a.out, s.solver->solution()); s.rep.elementsFile = a.out; }
   if (!a.links.empty()) { rg::writeLinksVtp(a.links, s.solver->solution()); s.rep.linksFile = a.links; }
-  if (!a.solution.empty()) rg::writeSolution(a.solution, s.solver->solution());
+  if (!a.solution.empty()) rg::writeSolution(a.solution, s.solver->solution(), s.scene.camera);
   s.rep.timeWrite = since(t);
   s.rep.statsFile = a.stats;
   if (!a.stats.empty()) rg::writeTextFile(a.stats, rg::statsJson(s.rep));
@@ -142,6 +142,7 @@ int runSolve(CommonArgs& c, SolveArgs& a) {
 }
 
 int runRender(CommonArgs& c, RenderArgs& a) {
+  if (c.scene.empty() && a.solution.empty()) throw rg::Error("render needs a scene (or --solution S.vtm)");
   rg::GatherOptions go;
   go.estimator = rg::findEstimator(a.estimator).name;
   go.method = rg::parseMethod(a.method);
@@ -181,12 +182,13 @@ int runRender(CommonArgs& c, RenderArgs& a) {
     loadAndSolve(c, progress, s, checkOptions);
     solution = &s.solver->solution();
   } else {
-    s.rep.scene = c.scene;
+    s.rep.scene = c.scene.empty() ? a.solution : c.scene;
     s.rep.threads = c.ro.threads > 0 ? c.ro.threads : tbb::info::default_concurrency();
     auto t = Clock::now();
-    s.scene = rg::loadScene(c.scene);  // its camera
-    checkOptions(s.scene);
     loaded = rg::readSolution(a.solution);
+    if (!c.scene.empty()) s.scene = rg::loadScene(c.scene);  // a camera of the scene's wins
+    else s.scene.camera = loaded.camera;
+    checkOptions(s.scene);
     s.rep.timeLoad = since(t);
     loadedStats = rg::statsOf(*loaded.solution);
     s.rep.mesh = &loaded.mesh->report;
@@ -224,8 +226,9 @@ int runExport(const std::string& scenePath, double patchSize, const std::string&
   return 0;
 }
 
-void addCommon(CLI::App* c, CommonArgs& a) {
-  c->add_option("scene", a.scene, "OBJ scene (Kd = reflectance, Ke = emitted radiance)")->required();
+void addCommon(CLI::App* c, CommonArgs& a, bool sceneRequired = true) {
+  auto* scene = c->add_option("scene", a.scene, "OBJ scene (Kd = reflectance, Ke = emitted radiance)");
+  if (sceneRequired) scene->required();
   c->add_option("--eps", a.ro.eps, "refinement threshold, relative to the emitted power")
       ->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--patch-size", a.patchSize, "longest patch edge in scene units (0: as input)")
@@ -265,14 +268,14 @@ int main(int argc, char** argv) {
   solve->add_option("--stats", sa.stats, "stats .json with every figure of the report");
 
   auto* render = app.add_subcommand("render", "Solve, then final-gather an image per pixel");
-  addCommon(render, common);
+  addCommon(render, common, false);
   render->add_option("--out", ra.out, "OpenEXR image (R,G,B, StdError.R/G/B, Samples)")->required();
   render->add_option("--png", ra.png, "sRGB preview (default: --out with .png; 'none' for no preview)");
   render->add_option("--exposure", ra.exposure, "preview exposure in stops (default: automatic)");
   render->add_option("--stats", ra.stats, "stats .json");
   render->add_option("--elements", ra.elements, "also write the elements .vtp");
   render->add_option("--solution", ra.solution,
-                     "render this solution (.vtm from solve --solution) instead of solving; the scene gives the camera");
+                     "render this solution (.vtm from solve --solution) instead of solving (camera: --camera, else the scene if given, else the one saved with the solution)");
   render->add_option("--camera", ra.camera, "eye(3) target(3) up(3) fovy (default: the scene's)")->expected(10);
   render->add_option("--size", ra.size, "image width and height")->expected(2)->capture_default_str();
   render->add_option("--spp", ra.spp, "samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();

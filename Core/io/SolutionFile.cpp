@@ -32,7 +32,7 @@ struct Out {
 template <class Fn>
 void array(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
   o << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-    << "\" format=\"ascii\">\n";
+    << "\" NumberOfTuples=\"" << n << "\" format=\"ascii\">\n";
   char buf[40];
   for (size_t i = 0; i < n; ++i) {
     for (int c = 0; c < comps; ++c) {
@@ -50,12 +50,21 @@ const char* kHeader =
     "  <PolyData>\n";
 const char* kFooter = "    </Piece>\n  </PolyData>\n</VTKFile>\n";
 
-void writeHierarchy(const std::string& path, const RadiositySolution& s) {
+void writeHierarchy(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& cam) {
   const auto& el = s.elements();
   size_t npts = 0;
   for (const auto& e : el) npts += size_t(e.poly.n);
   Out o(path);
-  o.f << kHeader << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << el.size() << "\">\n"
+  o.f << kHeader;
+  if (cam) {
+    o.f << "    <FieldData>\n";
+    const Vec3* v[3] = {&cam->eye, &cam->target, &cam->up};
+    const char* names[3] = {"CameraEye", "CameraTarget", "CameraUp"};
+    for (int k = 0; k < 3; ++k) array(o.f, "Float64", names[k], 3, 1, [&](size_t, int c) { return (*v[k])[c]; });
+    array(o.f, "Float64", "CameraFovY", 1, 1, [&](size_t, int) { return cam->fovyDeg; });
+    o.f << "    </FieldData>\n";
+  }
+  o.f << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << el.size() << "\">\n"
       << "      <Points>\n";
   std::vector<const Vec3*> pts;
   pts.reserve(npts);
@@ -188,12 +197,12 @@ const ArrayData& need(const std::map<std::string, ArrayData>& m, const std::stri
 
 } // namespace
 
-void writeSolution(const std::string& path, const RadiositySolution& s) {
+void writeSolution(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& camera) {
   const fs::path p(path);
   const std::string stem = p.stem().string();
   const fs::path dir = p.parent_path();
   const std::string h = stem + "_hierarchy.vtp", l = stem + "_links.vtp";
-  writeHierarchy((dir / h).string(), s);
+  writeHierarchy((dir / h).string(), s, camera);
   writeLinks((dir / l).string(), s);
   Out o(path);
   o.f << "<?xml version=\"1.0\"?>\n"
@@ -305,6 +314,17 @@ LoadedSolution readSolution(const std::string& path) {
     l.rays = uint8_t(rays[i]);
   }
   LoadedSolution out;
+  if (H.count("CameraEye") && H.count("CameraTarget") && H.count("CameraUp") && H.count("CameraFovY")) {
+    const auto& e = need(H, hp, "CameraEye", 3, 1).v;
+    const auto& t = need(H, hp, "CameraTarget", 3, 1).v;
+    const auto& u = need(H, hp, "CameraUp", 3, 1).v;
+    Camera c;
+    c.eye = Vec3(e[0], e[1], e[2]);
+    c.target = Vec3(t[0], t[1], t[2]);
+    c.up = Vec3(u[0], u[1], u[2]);
+    c.fovyDeg = need(H, hp, "CameraFovY", 1, 1).v[0];
+    out.camera = c;
+  }
   out.mesh = std::make_unique<PatchMesh>(meshOfElements(el, sourceFace));
   out.solution = std::make_unique<RadiositySolution>(RadiositySolution::restore(*out.mesh, std::move(el), std::move(links)));
   return out;

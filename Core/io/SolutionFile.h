@@ -7,23 +7,28 @@
 //   <stem>_links.vtp      one line cell per link, receiver centroid -> source centroid: cell
 //                         data FormFactor, FormFactorSpread, Visibility, VisClass, Rays,
 //                         Receiver, Source
-// These are the arrays of vtkRGRadiosity's output ports 2 and 1, so ParaView and vtkRGGather
+// and, with a camera, field data CameraEye, CameraTarget, CameraUp, CameraFovY in the hierarchy
+// (as vtkRGSceneReader's output). These are the arrays of vtkRGRadiosity's output ports 2 and 1, so ParaView and vtkRGGather
 // read the files too. Numbers are written with 17 significant digits (9 for floats): a solution
 // read back is bit for bit the one written, and so is its gathered image.
 #include "radiosity/Solution.h"
+#include "scene/Scene.h"
+#include <optional>
 #include <memory>
 #include <string>
 
 namespace rg {
 
 /// Writes path (.vtm) and its two .vtp files. Throws rg::Error (I/O) if they cannot be written.
-void writeSolution(const std::string& path, const RadiositySolution& solution);
+void writeSolution(const std::string& path, const RadiositySolution& solution,
+                   const std::optional<Camera>& camera = std::nullopt);
 
 /// A solution read back, with the patch mesh it refers to (patches: the level-0 elements,
 /// materials interned from their reflectance and emission).
 struct LoadedSolution {
   std::unique_ptr<PatchMesh> mesh;
   std::unique_ptr<RadiositySolution> solution;
+  std::optional<Camera> camera;  ///< the scene's camera, if it was written
 };
 /// Reads what writeSolution wrote. Throws rg::Error: I/O if a file cannot be read, input if its
 /// content is not a valid solution.

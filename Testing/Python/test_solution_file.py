@@ -50,12 +50,7 @@ def test_vtk_reads_the_file_into_the_gather(solution, est):
     g = radgather.vtkRGGather()
     g.SetInputData(0, hierarchy)
     g.SetInputData(1, links)
-    g.UseSceneCameraOff()
-    eye, target, up, fovy = (278, 273, -800), (278, 273, 0), (0, 1, 0), 39.3077  # the box's camera
-    g.SetEye(*eye)
-    g.SetTarget(*target)
-    g.SetUp(*up)
-    g.SetFovY(fovy)
+    # the camera comes with the file (field data of the hierarchy, as the scene reader's)
     g.SetWidth(40)
     g.SetHeight(32)
     g.SetSpp(4)
@@ -63,10 +58,20 @@ def test_vtk_reads_the_file_into_the_gather(solution, est):
     g.Update()
     L = vtk_to_numpy(g.GetOutput().GetPointData().GetArray("Radiance")).reshape(32, 40, 3)[::-1]
     exr = str(d / "cli.exr")
-    subprocess.run([CLI, "render", rgutil.CORNELL, "--solution", vtm, "--estimator", est] + RENDER + ["--out", exr],
-                   check=True)
+    subprocess.run([CLI, "render", "--solution", vtm, "--estimator", est] + RENDER + ["--out", exr], check=True)
     ours = radgather.vtkRGEXRReader()
     ours.SetFileName(exr)
     ours.Update()
     C = vtk_to_numpy(ours.GetOutput().GetPointData().GetArray("Radiance")).reshape(32, 40, 3)[::-1]
     assert np.array_equal(L, C)
+
+
+def test_render_needs_no_scene_with_a_solution(solution):
+    d, vtm = solution
+    a, b = str(d / "one_shot.exr"), str(d / "no_scene.exr")
+    subprocess.run([CLI, "render", rgutil.CORNELL] + RENDER + ["--out", a], check=True)
+    subprocess.run([CLI, "render", "--solution", vtm] + RENDER + ["--out", b], check=True)  # its saved camera
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        assert fa.read() == fb.read()
+    r = subprocess.run([CLI, "render", "--out", b], capture_output=True, text=True)
+    assert r.returncode == 1 and "needs a scene" in r.stderr
