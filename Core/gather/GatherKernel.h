@@ -8,6 +8,7 @@
 // - the per-hit cache of samplers and the cosine hemisphere gather shared by 2.1 and 2.2.
 // The sample's state travels in small named structs: GatherPoint, SampleContext, RayCounts.
 #include "geometry/Geometry.h"
+#include "radiosity/Solution.h"
 #include "sampling/Sampling.h"
 
 #include <array>
@@ -106,10 +107,6 @@ struct LinkTable {
   }
 };
 
-/// Inverse of the bilinear map (u,v) -> u(1-v) q1 + uv q2 + (1-u)v q3 (q0 at the origin) at X,
-/// by Newton's method from the centre.
-void inverseBilinear(const glm::dvec2& q1, const glm::dvec2& q2, const glm::dvec2& q3, const glm::dvec2& X,
-                     double& u, double& v);
 
 /// Distance along the unit direction d from x to the plane of polygon p (normal np); <= 0 if
 /// the plane is not ahead.
@@ -132,7 +129,7 @@ public:
   uint64_t tablesBuilt() const { return tablesBuilt_; }
   double tableBytes() const { return double(tableBytes_); }
 
-  /// Leaf element under element e that contains point y (y in e's plane).
+  /// Leaf element under element e that contains point y (y in e's plane): the solution's.
   int locateLeaf(int e, const Vec3& y) const;
   /// Method A's descent: a leaf under `source` chosen by area with the uniform u0, which is
   /// remapped to a fresh uniform on the way.
@@ -166,9 +163,6 @@ public:
                                            CosineBoxSampler& local, double& psa) const;
 
 private:
-  struct PatchFrame;
-  void buildPatchFrames();
-  void patchParams(int patch, const Vec3& y, double& a, double& b) const;
 
   const RadiositySolution& s_;
   double occludedWeight_;
@@ -176,7 +170,6 @@ private:
   mutable std::unique_ptr<std::once_flag[]> tableOnce_;
   mutable std::atomic<uint64_t> tablesBuilt_{0};
   mutable std::atomic<uint64_t> tableBytes_{0};
-  std::vector<PatchFrame> frames_;
   struct ElementSampling {
     double childCdf[3] = {0.25, 0.5, 0.75};  ///< cumulative area fractions of children 0..2
     double firstTriangle = 0.5;              ///< quads: area(v0 v1 v2) / area

@@ -79,6 +79,7 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
   threshold_ *= opt_.eps;
   minArea_ = opt_.minAreaRel * totalArea;
   sol_.rays_ = std::make_shared<const RayScene>(polys);
+  sol_.buildFrames();
   shaft_ = std::make_unique<ShaftTester>(polys);
 }
 

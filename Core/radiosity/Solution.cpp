@@ -10,6 +10,98 @@ namespace rg {
 
 RadiositySolution::RadiositySolution(const PatchMesh& mesh) : mesh_(&mesh) {}
 
+void inverseBilinear(const glm::dvec2& q1, const glm::dvec2& q2, const glm::dvec2& q3, const glm::dvec2& X,
+                     double& u, double& v) {
+  u = 0.5;
+  v = 0.5;
+  for (int it = 0; it < 20; ++it) {
+    glm::dvec2 r = u * (1 - v) * q1 + u * v * q2 + (1 - u) * v * q3 - X;
+    glm::dvec2 fu = (1 - v) * q1 + v * (q2 - q3);
+    glm::dvec2 fv = (1 - u) * q3 + u * (q2 - q1);
+    double det = fu.x * fv.y - fu.y * fv.x;
+    if (!(std::abs(det) > 0)) break;
+    double du = (r.x * fv.y - r.y * fv.x) / det, dv = (fu.x * r.y - fu.y * r.x) / det;
+    u -= du;
+    v -= dv;
+    if (std::abs(du) + std::abs(dv) < 1e-13) break;
+  }
+}
+
+
+void RadiositySolution::buildFrames() {
+  const auto& el = elements_;
+  frames_.resize(patches());
+  for (int p = 0; p < patches(); ++p) {
+    PatchFrame& f = frames_[p];
+    const Polygon& poly = el[p].poly;
+    f.o = poly.v[0];
+    makeFrame(el[p].normal, f.t, f.b);
+    auto P2 = [&](const Vec3& v) { return glm::dvec2(glm::dot(v - f.o, f.t), glm::dot(v - f.o, f.b)); };
+    f.q1 = P2(poly.v[1]);
+    f.q2 = P2(poly.v[2]);
+    f.tri = poly.n == 3;
+    if (f.tri) {
+      f.det = f.q1.x * f.q2.y - f.q1.y * f.q2.x;
+    } else {
+      f.q3 = P2(poly.v[3]);
+      glm::dvec2 dd = f.q2 - f.q1 - f.q3;
+      f.parallelogram = std::abs(dd.x) + std::abs(dd.y) <= 1e-12 * (std::abs(f.q2.x) + std::abs(f.q2.y));
+      f.det = f.q1.x * f.q3.y - f.q1.y * f.q3.x;
+    }
+  }
+}
+
+void RadiositySolution::patchParams(int p, const Vec3& y, double& a, double& b) const {
+  const PatchFrame& f = frames_[p];
+  const glm::dvec2 X(glm::dot(y - f.o, f.t), glm::dot(y - f.o, f.b));
+  if (f.tri || f.parallelogram) {
+    const glm::dvec2& e2 = f.tri ? f.q2 : f.q3;
+    a = f.det != 0 ? (X.x * e2.y - X.y * e2.x) / f.det : 0;
+    b = f.det != 0 ? (f.q1.x * X.y - f.q1.y * X.x) / f.det : 0;
+    return;
+  }
+  inverseBilinear(f.q1, f.q2, f.q3, X, a, b);
+}
+
+// Descends the quadtree with the parameters of y: children are the bilinear quarters of a quad
+// (index 2j+i for the quarter [i/2,(i+1)/2] x [j/2,(j+1)/2]) and the midpoint triangles of a
+// triangle (corner v0, v1, v2, then the middle one), exactly as RadiositySolver::subdivide makes
+// them, so each level is O(1) with no geometry.
+int RadiositySolution::locateLeaf(int e, const Vec3& y) const {
+  const auto& el = elements_;
+  if (el[e].isLeaf()) return e;
+  // Descend from the patch (y inside e is inside its patch, and the patch's parameters of y
+  // map exactly down the tree), so only patches need a precomputed frame.
+  e = el[e].patch;
+  double a, b;
+  patchParams(e, y, a, b);
+  if (el[e].poly.n == 4) {
+    a = std::clamp(a, 0.0, 1.0);
+    b = std::clamp(b, 0.0, 1.0);
+    while (!el[e].isLeaf()) {
+      const int i = a >= 0.5, j = b >= 0.5;
+      e = el[e].firstChild + 2 * j + i;
+      a = 2 * a - i;
+      b = 2 * b - j;
+    }
+  } else {
+    while (!el[e].isLeaf()) {
+      const double b0 = 1 - a - b;
+      int k;
+      double na, nb;
+      if (b0 >= 0.5) { k = 0; na = 2 * a; nb = 2 * b; }
+      else if (a >= 0.5) { k = 1; na = 2 * a - 1; nb = 2 * b; }
+      else if (b >= 0.5) { k = 2; na = 2 * a; nb = 2 * b - 1; }
+      else { k = 3; na = 2 * (a + b) - 1; nb = 1 - 2 * a; }
+      e = el[e].firstChild + k;
+      a = na;
+      b = nb;
+    }
+  }
+  return e;
+}
+
+
 std::shared_ptr<const RayScene> makeRayScene(const PatchMesh& mesh) {
   std::vector<Polygon> polys;
   polys.reserve(mesh.patches.size());
@@ -52,6 +144,7 @@ RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<
   s.elements_ = std::move(el);
   s.links_ = std::move(links);
   s.buildIndex();
+  s.buildFrames();
   s.rays_ = makeRayScene(mesh);
   return s;
 }

@@ -7,6 +7,7 @@
 #include "geometry/Geometry.h"
 #include "scene/Meshing.h"
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -64,18 +65,38 @@ public:
   const PatchMesh& mesh() const { return *mesh_; }
   int patches() const { return static_cast<int>(mesh_->patches.size()); }
   int patchSourceFace(int patch) const { return mesh_->patches[patch].sourceFace; }
+  /// Leaf element under element e that contains point y (y in e's plane): from the patch's
+  /// parameters of y, down the children in the order the solver subdivides them, O(1) a level.
+  int locateLeaf(int e, const Vec3& y) const;
 
 private:
   friend class RadiositySolver;
   explicit RadiositySolution(const PatchMesh& mesh);
   void buildIndex();  ///< sorts the links by receiver (stable) and builds linkOffset_
+  void buildFrames();  ///< the patches' 2D frames for locateLeaf (the patches must exist)
+  // Parameters of y in patch p: barycentric (b1, b2) for a triangle, bilinear (u, v) for a
+  // quad (Newton's method in the patch's plane from its precomputed 2D corners; one step for a
+  // parallelogram).
+  struct PatchFrame {
+    Vec3 o, t, b;
+    glm::dvec2 q1, q2, q3;
+    double det = 0;  // triangles and parallelograms: the 2x2 determinant of (q1, q3 or q2)
+    bool tri = false, parallelogram = false;
+  };
+  void patchParams(int patch, const Vec3& y, double& a, double& b) const;
 
   const PatchMesh* mesh_;
   std::shared_ptr<const RayScene> rays_;
   std::vector<Element> elements_;
   std::vector<Link> links_;
   std::vector<int> linkOffset_;
+  std::vector<PatchFrame> frames_;
 };
+
+/// Inverse of the bilinear map (u,v) -> u(1-v) q1 + uv q2 + (1-u)v q3 (q0 at the origin) at X,
+/// by Newton's method from the centre.
+void inverseBilinear(const glm::dvec2& q1, const glm::dvec2& q2, const glm::dvec2& q3, const glm::dvec2& X,
+                     double& u, double& v);
 
 /// The ray scene of a mesh's patches (one Embree scene; see geometry/RayScene.h).
 std::shared_ptr<const RayScene> makeRayScene(const PatchMesh& mesh);
