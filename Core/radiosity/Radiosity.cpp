@@ -325,15 +325,6 @@ void RadiositySolver::solveSystem() {
   stats_.converged = false;
 }
 
-void RadiositySolver::restore(std::vector<Element> el, std::vector<Link> links) {
-  sol_ = RadiositySolution::restore(mesh_, std::move(el), std::move(links));
-  stats_.elements = static_cast<int>(sol_.elements_.size());
-  stats_.links = static_cast<int>(sol_.links_.size());
-  stats_.leaves = 0;
-  for (const auto& e : sol_.elements_) stats_.leaves += e.isLeaf();
-  stats_.converged = true;
-}
-
 void RadiositySolver::solve() {
   tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
   arena.execute([&] {

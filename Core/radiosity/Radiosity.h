@@ -65,13 +65,8 @@ public:
   /// Link, refine and solve to convergence. Throws rg::Error if aborted.
   void solve();
 
-  /// Restore a solution saved elsewhere (e.g. read back from VTK files) instead of solving:
-  /// the first mesh.patches.size() elements must be the patches, in order; parent/child
-  /// indices must form the quadtrees; link endpoints must be valid element indices.
-  /// Throws rg::Error on inconsistent data.
-  void restore(std::vector<Element> elements, std::vector<Link> links);
-
-  /// The solution (complete after solve() or restore()).
+  /// The solution (complete after solve(); a saved one is read back with
+  /// RadiositySolution::restore, without a solver).
   const RadiositySolution& solution() const { return sol_; }
   const std::vector<Element>& elements() const { return sol_.elements(); }
   const std::vector<Link>& links() const { return sol_.links(); }

@@ -58,7 +58,7 @@ void linksToPolyData(const rg::RadiositySolver& s, vtkPolyData* out);
 void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out);
 
 /// Rebuild the patch mesh (the level-0 elements, in order) and the element / link vectors
-/// that rg::RadiositySolver::restore() takes from the two polydata above.
+/// that rg::RadiositySolution::restore() takes from the two polydata above.
 void polyDataToSolution(vtkPolyData* hierarchy, vtkPolyData* links, rg::PatchMesh& mesh,
                         std::vector<rg::Element>& elements, std::vector<rg::Link>& links_out);
 

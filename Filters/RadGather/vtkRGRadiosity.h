@@ -17,7 +17,7 @@
  *    ElementId, Parent, FirstChild, Level, PatchId, Normals, Area, Reflectance, Emission,
  *    Radiance, Irradiance and Radiosity.
  * Ports 1 and 2 together are the whole solution: vtkRGGather rebuilds the solver from them
- * (rg::RadiositySolver::restore), also after a round trip through files.
+ * (rg::RadiositySolution::restore), also after a round trip through files.
  * The input's field data (e.g. the camera) is passed to all outputs.
  */
 #ifndef vtkRGRadiosity_h

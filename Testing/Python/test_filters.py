@@ -293,7 +293,7 @@ def test_only_dependents_re_execute():
     g.Update()
     assert ev.starts == {"vtkRGSceneReader": 1, "vtkRGMesher": 1, "vtkRGRadiosity": 1, "vtkRGGather": 1}
     first = rgutil.image_arrays(g.GetOutput())["Radiance"]
-    # a new camera re-runs the gather only; the restored solver is reused too
+    # a new camera re-runs the gather only; the restored solution is reused too
     g.UseSceneCameraOff()
     g.SetEye(278, 273, -700)
     g.Update()
