@@ -1,5 +1,6 @@
 #include "io/SolutionFile.h"
 #include "Error.h"
+#include "io/VtkXml.h"
 
 #include <array>
 #include <cerrno>
@@ -17,38 +18,16 @@ namespace {
 
 // ---- writing ------------------------------------------------------------------------------------
 
-struct Out {
-  explicit Out(const std::string& p) : path(p), f(p) {
-    if (!f) throw Error("cannot write '" + path + "'", ErrorKind::IO);
-  }
-  void done() {
-    f.flush();
-    if (!f) throw Error("error while writing '" + path + "'", ErrorKind::IO);
-  }
-  std::string path;
-  std::ofstream f;
-};
+using vtkxml::Out;
+constexpr int kDigits = 17;  // every double exactly
 
 template <class Fn>
 void array(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
-  o << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-    << "\" NumberOfTuples=\"" << n << "\" format=\"ascii\">\n";
-  char buf[40];
-  for (size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < comps; ++c) {
-      std::snprintf(buf, sizeof buf, "%.17g ", double(value(i, c)));
-      o << buf;
-    }
-    o << '\n';
-  }
-  o << "        </DataArray>\n";
+  vtkxml::dataArray(o, type, name, comps, n, kDigits, value);
 }
 
-const char* kHeader =
-    "<?xml version=\"1.0\"?>\n"
-    "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-    "  <PolyData>\n";
-const char* kFooter = "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+const char* const kHeader = vtkxml::kPolyDataHeader;
+const char* const kFooter = vtkxml::kPolyDataFooter;
 
 void writeHierarchy(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& cam) {
   const auto& el = s.elements();

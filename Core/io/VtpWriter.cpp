@@ -1,5 +1,6 @@
 #include "io/VtpWriter.h"
 #include "Error.h"
+#include "io/VtkXml.h"
 #include "radiosity/Solution.h"
 
 #include <cstdio>
@@ -10,27 +11,11 @@
 namespace rg {
 namespace {
 
-std::ofstream openOut(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw Error("cannot write '" + path + "'", ErrorKind::IO);
-  f.precision(9);
-  return f;
-}
+constexpr int kDigits = 9;  // for viewing; io/SolutionFile writes the exact solution
 
 template <class Fn>
 void dataArray(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
-  o << "        <DataArray type=\"" << type << "\" Name=\"" << name
-    << "\" NumberOfComponents=\"" << comps << "\" format=\"ascii\">\n";
-  for (size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < comps; ++c) o << value(i, c) << ' ';
-    o << '\n';
-  }
-  o << "        </DataArray>\n";
-}
-
-void finish(std::ofstream& f, const std::string& path) {
-  f.flush();
-  if (!f) throw Error("error while writing '" + path + "'", ErrorKind::IO);
+  vtkxml::dataArray(o, type, name, comps, n, kDigits, value);
 }
 } // namespace
 
@@ -41,11 +26,9 @@ void writeElementsVtp(const std::string& path, const RadiositySolution& s) {
     if (el[i].isLeaf()) leaves.push_back(static_cast<int>(i));
   size_t npts = 0;
   for (int e : leaves) npts += el[e].poly.n;
-  auto f = openOut(path);
-  f << "<?xml version=\"1.0\"?>\n"
-       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-       "  <PolyData>\n"
-    << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << leaves.size() << "\">\n"
+  vtkxml::Out out(path);
+  std::ofstream& f = out.f;
+  f << vtkxml::kPolyDataHeader << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << leaves.size() << "\">\n"
     << "      <Points>\n";
   std::vector<Vec3> pts;
   pts.reserve(npts);
@@ -74,18 +57,16 @@ void writeElementsVtp(const std::string& path, const RadiositySolution& s) {
   dataArray(f, "Int32", "PatchId", 1, n, [&](size_t i, int) { return E(i).patch; });
   dataArray(f, "Int32", "Level", 1, n, [&](size_t i, int) { return E(i).level; });
   dataArray(f, "Int32", "ElementId", 1, n, [&](size_t i, int) { return leaves[i]; });
-  f << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  finish(f, path);
+  f << "      </CellData>\n" << vtkxml::kPolyDataFooter;
+  out.done();
 }
 
 void writeLinksVtp(const std::string& path, const RadiositySolution& s) {
   const auto& el = s.elements();
   const auto& ln = s.links();
-  auto f = openOut(path);
-  f << "<?xml version=\"1.0\"?>\n"
-       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-       "  <PolyData>\n"
-    << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size() << "\">\n"
+  vtkxml::Out out(path);
+  std::ofstream& f = out.f;
+  f << vtkxml::kPolyDataHeader << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size() << "\">\n"
     << "      <Points>\n";
   dataArray(f, "Float64", "Points", 3, 2 * ln.size(), [&](size_t i, int c) {
     const Link& l = ln[i / 2];
@@ -100,8 +81,8 @@ void writeLinksVtp(const std::string& path, const RadiositySolution& s) {
   dataArray(f, "UInt8", "VisClass", 1, ln.size(), [&](size_t i, int) { return int(ln[i].cls); });
   dataArray(f, "Int32", "Receiver", 1, ln.size(), [&](size_t i, int) { return ln[i].receiver; });
   dataArray(f, "Int32", "Source", 1, ln.size(), [&](size_t i, int) { return ln[i].source; });
-  f << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  finish(f, path);
+  f << "      </CellData>\n" << vtkxml::kPolyDataFooter;
+  out.done();
 }
 
 } // namespace rg
