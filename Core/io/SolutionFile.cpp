@@ -165,13 +165,19 @@ std::map<std::string, ArrayData> readArrays(const std::string& path) {
   return out;
 }
 
-const ArrayData& need(const std::map<std::string, ArrayData>& m, const std::string& path, const char* name,
-                      int comps, size_t n) {
+// The array `name` with `comps` components; need() also checks its tuple count.
+const ArrayData& get(const std::map<std::string, ArrayData>& m, const std::string& path, const char* name,
+                     int comps) {
   auto it = m.find(name);
   if (it == m.end()) throw Error(path + ": no array '" + name + "'");
-  if (it->second.comps != comps || it->second.v.size() != size_t(comps) * n)
-    throw Error(path + ": array '" + std::string(name) + "' has the wrong size");
+  if (it->second.comps != comps) throw Error(path + ": array '" + std::string(name) + "' has the wrong size");
   return it->second;
+}
+const ArrayData& need(const std::map<std::string, ArrayData>& m, const std::string& path, const char* name,
+                      int comps, size_t n) {
+  const ArrayData& a = get(m, path, name, comps);
+  if (a.v.size() != size_t(comps) * n) throw Error(path + ": array '" + std::string(name) + "' has the wrong size");
+  return a;
 }
 
 } // namespace
@@ -227,10 +233,10 @@ LoadedSolution readSolution(const std::string& path) {
   };
   const std::string hp = fileOf("Hierarchy"), lp = fileOf("Links");
   const auto H = readArrays(hp);
-  const auto& off = H.count("offsets") ? H.at("offsets") : need(H, hp, "offsets", 1, 0);
+  const ArrayData& off = get(H, hp, "offsets", 1);
   const size_t n = off.v.size();
-  const ArrayData& pts = need(H, hp, "Points", 3, H.count("Points") ? H.at("Points").v.size() / 3 : 0);
-  const ArrayData& conn = need(H, hp, "connectivity", 1, H.count("connectivity") ? H.at("connectivity").v.size() : 0);
+  const ArrayData& pts = get(H, hp, "Points", 3);
+  const ArrayData& conn = get(H, hp, "connectivity", 1);
   const auto& par = need(H, hp, "Parent", 1, n).v;
   const auto& fc = need(H, hp, "FirstChild", 1, n).v;
   const auto& lev = need(H, hp, "Level", 1, n).v;
@@ -272,7 +278,7 @@ LoadedSolution readSolution(const std::string& path) {
     sourceFace[i] = int(sf[i]);
   }
   const auto K = readArrays(lp);
-  const size_t m = K.count("FormFactor") ? K.at("FormFactor").v.size() : 0;
+  const size_t m = get(K, lp, "FormFactor", 1).v.size();
   const auto& F = need(K, lp, "FormFactor", 1, m).v;
   const auto& spread = need(K, lp, "FormFactorSpread", 1, m).v;
   const auto& vis = need(K, lp, "Visibility", 1, m).v;
