@@ -22,11 +22,7 @@ def _masked(img, ref, mask):
 
 def rel_rmse(img, ref, mask=None):
     """sqrt(mean over pixels and channels of (img - ref)^2) / mean(ref)."""
-    a, r = _masked(img, ref, mask)
-    m = r.mean()
-    if not m > 0:
-        raise ValueError("the reference's mean is not positive")
-    return float(math.sqrt(((a - r) ** 2).mean()) / m)
+    return rel_rmse_corrected(img, ref, mask, 0.0)
 
 
 def rel_rmse_corrected(img, ref, mask=None, ref_noise_rel=0.0):

@@ -64,18 +64,22 @@ def setting_args(kind, value):
 class Study:
     def __init__(self, a):
         self.a = a
-        self.quick = a.quick
+        self.set_mode(a.quick)
         self.out = os.path.abspath(a.out)
         self.radgather = os.path.join(a.build, "bin", "radgather")
-        self.size = 128 if self.quick else 256
-        self.ref_spp = 512 if self.quick else 8192
-        self.cap_s = 8 if self.quick else 30  # stop a ladder after a run this long
         self.threads = a.threads
         self.t_start = time.perf_counter()
         os.makedirs(os.path.join(self.out, "runs"), exist_ok=True)
         os.makedirs(os.path.join(self.out, "refs"), exist_ok=True)
         self.J = {"schema": "radgather-study-1", "quick": self.quick, "size": [self.size, self.size],
                   "threads": self.threads, "scenes": {}}
+
+    def set_mode(self, quick):
+        """The quick (CI) or full study's image size, reference samples and time cap per run."""
+        self.quick = quick
+        self.size = 128 if quick else 256
+        self.ref_spp = 512 if quick else 8192
+        self.cap_s = 8 if quick else 30  # stop a ladder after a run this long
 
     def log(self, msg):
         print("[study %6.1f s] %s" % (time.perf_counter() - self.t_start, msg), flush=True)
@@ -111,11 +115,11 @@ class Study:
         self.J["date"] = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
 
     # ---------------------------------------------------------------- our renderer
-    def run(self, obj, args, tag, keep=False, mode="render"):
+    def run(self, obj, args, tag, keep=False):
         """One end-to-end radgather process: wall time, peak memory, its stats and its image."""
         exr = os.path.join(self.out, "runs", tag + ".exr")
         js = os.path.join(self.out, "runs", tag + ".json")
-        cmd = [self.radgather, mode, obj, "--out", exr, "--png", "none", "--stats", js, "--quiet",
+        cmd = [self.radgather, "render", obj, "--out", exr, "--png", "none", "--stats", js, "--quiet",
                "--threads", str(self.threads), "--size", str(self.size), str(self.size)] + args
         t0 = time.perf_counter()
         p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -364,9 +368,8 @@ class Study:
                 pts = curves.get(label, [])
                 if len(pts) < 2:
                     continue
-                _, b = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])
+                floor, b = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])
                 per_spp = float(np.median([p["time_s"]["render"] / p["spp"] for p in pts]))
-                floor = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])[0]
                 cands.append((label, [], max(floor, default["gather_bias_floor"]), b, per_spp, default["wall_flat_s"]))
         out = []
         for x in targets:
@@ -434,20 +437,13 @@ class Study:
             S["mitsuba"] = self.mitsuba_curve(name, export, ref)
             S["gather"] = self.gather_curves(name, obj, ref)
             S["solver"] = self.solver_sweep(name, obj, ref, diag)
-            S["reach"] = self.reach_table(S["gather"], S["mitsuba"])
-            S["findings"] = self.findings(S["gather"])
-            S["tradeoff"] = self.pipeline_tradeoff(S["gather"], S["solver"])
-            self.verify(name, obj, ref, S["tradeoff"])
+            self.analyse(name, obj, ref, S)
             self.J["scenes"][name] = S
             self.save()
         self.J["machinery"] = self.machinery()
         self.J["study_seconds"] = time.perf_counter() - self.t_start
         self.save()
-        import report
-        report.write(self.J, self.out, self.mts)
-        if self.a.readme:
-            report.update_readme(self.J, self.out, SRC)
-        self.log("wrote %s" % os.path.join(self.out, "report.md"))
+        self.write_report()
 
     def reanalyse(self):
         """--reanalyse: the analysis, the verification runs and the report again, from the
@@ -457,18 +453,26 @@ class Study:
         self.variant = mts.pick_variant(self.a.variant)
         with open(os.path.join(self.out, "study.json")) as f:
             self.J = json.load(f)
-        self.quick = self.J["quick"]
+        self.set_mode(self.J["quick"])  # the run's mode, not this invocation's
         for name, S in self.J["scenes"].items():
             obj = os.path.join(SRC, S["obj"])
             ref = {"img": mts.read_exr(os.path.join(self.out, S["reference"]["dir"], "ref.exr")),
                    "mask": np.load(os.path.join(self.out, S["reference"]["dir"], "mask.npy")), "meta": S["reference"]}
-            S["reach"] = self.reach_table(S["gather"], S["mitsuba"])
-            S["findings"] = self.findings(S["gather"])
-            S["tradeoff"] = self.pipeline_tradeoff(S["gather"], S["solver"])
-            self.verify(name, obj, ref, S["tradeoff"])
+            self.analyse(name, obj, ref, S)
         self.save()
+        self.write_report()
+
+    def analyse(self, name, obj, ref, S):
+        """From a scene's measurements: the times to reach, the paper's findings, the trade-off
+        and its verification runs."""
+        S["reach"] = self.reach_table(S["gather"], S["mitsuba"])
+        S["findings"] = self.findings(S["gather"])
+        S["tradeoff"] = self.pipeline_tradeoff(S["gather"], S["solver"])
+        self.verify(name, obj, ref, S["tradeoff"])
+
+    def write_report(self):
         import report
-        report.write(self.J, self.out, mts)
+        report.write(self.J, self.out, self.mts)
         if self.a.readme:
             report.update_readme(self.J, self.out, SRC)
         self.log("wrote %s" % os.path.join(self.out, "report.md"))
