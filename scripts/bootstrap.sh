@@ -16,7 +16,7 @@ PKGS=(
   libdouble-conversion-dev libglew-dev
   python3-numpy python3-matplotlib python3-pytest python3-venv python3-pip
   python3-pooch python3-typing-extensions
-  xvfb xauth
+  xvfb xauth x11-utils
   libllvm19
 )
 

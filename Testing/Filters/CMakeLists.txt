@@ -2,7 +2,8 @@
 include("${PROJECT_SOURCE_DIR}/Filters/cmake/RadGatherFindVTK.cmake")
 radgather_prepare_vtk()
 find_package(VTK REQUIRED COMPONENTS RenderingCore RenderingOpenGL2 InteractionStyle TestingRendering)
-find_program(RG_XVFB_RUN xvfb-run REQUIRED)
+find_program(RG_XVFB Xvfb REQUIRED)
+find_program(RG_XDPYINFO xdpyinfo REQUIRED)
 find_program(RG_PVPYTHON pvpython)
 find_program(RG_PVBATCH pvbatch)
 
@@ -18,8 +19,8 @@ target_link_libraries(TestRGRendering PRIVATE RadGather::Filters VTK::RenderingC
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
 vtk_module_autoinit(TARGETS TestRGRendering MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle)
 
-# Each X test runs under its own Xvfb (Testing/run-with-x.sh: xvfb-run -a from its own display
-# number, retried only when the X server itself could not be reached).
+# Each X test runs under its own Xvfb (Testing/run-with-x.sh: a random display number above the
+# test's base, a cookie of its own, and the X set-up, never the test, retried).
 set(rg_with_x ${PROJECT_SOURCE_DIR}/Testing/run-with-x.sh)
 set(rg_render_args $<TARGET_FILE:TestRGRendering> ${rg_data}/cornell_box.obj
   -V ${rg_baselines}/TestRGRendering.png -T ${rg_tmp})
@@ -37,8 +38,7 @@ set(rg_pyenv
   "RG_DATA_DIR=${rg_data}"
   "RG_BASELINE_DIR=${rg_baselines}"
   "RG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  "RG_BUILD_DIR=${CMAKE_BINARY_DIR}"
-  "RG_XVFB_RUN=${RG_XVFB_RUN}")
+  "RG_BUILD_DIR=${CMAKE_BINARY_DIR}")
 foreach(t IN ITEMS filters image_compare progress pyvista registry options_surface solution_file)
   add_test(NAME Python.${t}
     COMMAND ${RG_SYSTEM_PYTHON} -m pytest -q -rs -p no:cacheprovider ${rg_pytests}/test_${t}.py)
@@ -62,8 +62,8 @@ if(RG_PVBATCH)
     PASS_REGULAR_EXPRESSION "pvbatch pipeline ok")
 endif()
 
-# xvfb-run -a can hand two X servers started at the same moment the same display number:
-# tests that start one never run at the same time.
+# Xvfb's lock file would refuse a second server on the same number, and run-with-x.sh would
+# take another; still, the tests that start one run one at a time, which keeps their timing calm.
 foreach(t IN ITEMS Filters.Rendering Filters.RenderingDropBlueFails Python.pyvista ParaView.pvbatchPlugin)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES RESOURCE_LOCK xvfb)

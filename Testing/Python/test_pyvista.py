@@ -14,7 +14,7 @@ import rgutil
 
 SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BUILD = os.environ.get("RG_BUILD_DIR", os.path.join(SRC, "build"))
-XVFB = os.environ.get("RG_XVFB_RUN", "xvfb-run")
+WITH_X = os.path.join(SRC, "Testing", "run-with-x.sh")  # its own Xvfb, set-up retried
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +37,7 @@ def test_pyvista_version_and_vtk(venv_python):
 
 def test_readme_example(venv_python, tmp_path):
     png = tmp_path / "cornell.png"
-    r = subprocess.run([XVFB, "-a", "-n", "150", venv_python, os.path.join(SRC, "Filters", "Python", "examples", "pyvista_cornell.py"),
+    r = subprocess.run(["bash", WITH_X, "150", venv_python, os.path.join(SRC, "Filters", "Python", "examples", "pyvista_cornell.py"),
                         rgutil.CORNELL, str(png)], capture_output=True, text=True, timeout=300,
                        env=dict(os.environ))
     assert r.returncode == 0, r.stderr
