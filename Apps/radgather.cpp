@@ -12,6 +12,7 @@
 #include "io/VtpWriter.h"
 #include "io/SolutionFile.h"
 #include "gather/Estimator.h"
+#include "Options.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -38,8 +39,8 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 struct CommonArgs {
   std::string scene;
-  double patchSize = 0;
   bool quiet = false;
+  rg::MeshOptions mo;
   rg::RadiosityOptions ro;
 };
 
@@ -58,13 +59,37 @@ struct RenderArgs {
   std::string solution;        // render this saved solution instead of solving
   std::vector<double> camera;  // 10 numbers
   std::vector<int> size{256, 256};
-  std::string estimator = "links", method = "B", colour = "balance";
-  int spp = 16;
-  int hitSamples = 1;
-  int maxRejection = 16;
-  int neeSumLimit = 8;
-  double occludedWeight = 0.01;
   double exposure = NAN;
+  rg::GatherOptions go;  // bound by the option table; seed and threads come from the solve's
+};
+
+// Binds an options struct's fields to a subcommand, from the option table (Options.h): the
+// name, help, range or choices and the default are the table's.
+struct CliBinder {
+  CLI::App* app;
+  template <class T> void number(const rg::OptionInfo& i, T& field) {
+    app->add_option(std::string("--") + i.name, field, i.help)
+        ->check(CLI::Validator(
+            [i](std::string& s) {
+              char* end = nullptr;
+              const double x = std::strtod(s.c_str(), &end);
+              if (end == s.c_str() || *end != '\0') return std::string();  // the conversion says why
+              return rg::rangeError(i, x);
+            },
+            "", ""))
+        ->capture_default_str();
+  }
+  template <class E> void choice(const rg::OptionInfo& i, E& field, const std::vector<std::pair<std::string, E>>& c) {
+    std::map<std::string, E> m(c.begin(), c.end());
+    std::string def, names;
+    for (const auto& [name, value] : c) {
+      if (value == field) def = name;
+      names += (names.empty() ? "{" : ",") + name;
+    }
+    app->add_option(std::string("--") + i.name, field, i.help)
+        ->transform(CLI::CheckedTransformer(m, CLI::ignore_case).description(names + "}"))
+        ->default_str(def);
+  }
 };
 
 // One progress line on stderr, rewritten in place when stderr is a terminal.
@@ -113,10 +138,8 @@ void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s,
   s.rep.timeLoad = since(t);
   if (afterLoad) afterLoad(s.scene);  // e.g. check the render options before solving
   t = Clock::now();
-  rg::MeshOptions mo;
-  mo.maxEdge = a.patchSize;
-  s.rep.patchSize = a.patchSize;
-  s.mesh = rg::meshScene(s.scene, mo);
+  s.rep.patchSize = a.mo.maxEdge;
+  s.mesh = rg::meshScene(s.scene, a.mo);
   s.rep.timeMesh = since(t);
   a.ro.progress = [&](double f, const char* ph) { return progress(f, ph); };
   s.solver = std::make_unique<rg::RadiositySolver>(s.mesh, a.ro);
@@ -143,15 +166,7 @@ int runSolve(CommonArgs& c, SolveArgs& a) {
 
 int runRender(CommonArgs& c, RenderArgs& a) {
   if (c.scene.empty() && a.solution.empty()) throw rg::Error("render needs a scene (or --solution S.vtm)");
-  rg::GatherOptions go;
-  go.estimator = rg::findEstimator(a.estimator).name;
-  go.method = rg::parseMethod(a.method);
-  go.colour = rg::parseColour(a.colour);
-  go.spp = a.spp;
-  go.hitSamples = a.hitSamples;
-  go.maxRejection = a.maxRejection;
-  go.neeSumLimit = a.neeSumLimit;
-  go.occludedWeight = a.occludedWeight;
+  rg::GatherOptions& go = a.go;
   go.seed = c.ro.seed;
   go.threads = c.ro.threads;
   if (a.size.size() != 2) throw rg::Error("--size takes W H");
@@ -215,10 +230,8 @@ int runRender(CommonArgs& c, RenderArgs& a) {
 }
 
 // The meshed patches and materials for an independent renderer (the study's ground truth).
-int runExport(const std::string& scenePath, double patchSize, const std::string& dir) {
+int runExport(const std::string& scenePath, const rg::MeshOptions& mo, const std::string& dir) {
   rg::Scene scene = rg::loadScene(scenePath);
-  rg::MeshOptions mo;
-  mo.maxEdge = patchSize;
   rg::PatchMesh mesh = rg::meshScene(scene, mo);
   rg::exportScene(dir, mesh, scene.camera);
   std::printf("exported %zu patches in %zu materials to %s\n", mesh.patches.size(), mesh.materials.size(),
@@ -229,26 +242,9 @@ int runExport(const std::string& scenePath, double patchSize, const std::string&
 void addCommon(CLI::App* c, CommonArgs& a, bool sceneRequired = true) {
   auto* scene = c->add_option("scene", a.scene, "OBJ scene (Kd = reflectance, Ke = emitted radiance)");
   if (sceneRequired) scene->required();
-  c->add_option("--eps", a.ro.eps, "refinement threshold, relative to the emitted power")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  c->add_option("--patch-size", a.patchSize, "longest patch edge in scene units (0: as input)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  c->add_option("--min-area", a.ro.minAreaRel, "smallest element area, relative to the scene area")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  c->add_option("--vis-rays", a.ro.visRays, "shadow rays per link")->check(CLI::Range(1, 255))->capture_default_str();
-  c->add_option("--quad-order", a.ro.quadOrder, "Gauss points per dimension for form factors")
-      ->check(CLI::Range(1, 8))->capture_default_str();
-  c->add_option("--oracle", a.ro.oracle, "refinement oracle: bfa (F*B*A) or spread")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, rg::RadiosityOptions::Oracle>{
-              {"bfa", rg::RadiosityOptions::Oracle::BFA}, {"spread", rg::RadiosityOptions::Oracle::Spread}},
-          CLI::ignore_case))
-      ->default_str("bfa");
-  c->add_option("--tol", a.ro.tolerance, "relative change of total power to stop at")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  c->add_option("--seed", a.ro.seed, "random seed")->capture_default_str();
-  c->add_option("--threads", a.ro.threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  CliBinder bind{c};
+  rg::visitOptions(a.mo, bind);
+  rg::visitOptions(a.ro, bind);
   c->add_flag("--quiet", a.quiet, "no progress bar");
 }
 } // namespace
@@ -278,31 +274,20 @@ int main(int argc, char** argv) {
                      "render this solution (.vtm from solve --solution) instead of solving (camera: --camera, else the scene if given, else the one saved with the solution)");
   render->add_option("--camera", ra.camera, "eye(3) target(3) up(3) fovy (default: the scene's)")->expected(10);
   render->add_option("--size", ra.size, "image width and height")->expected(2)->capture_default_str();
-  render->add_option("--spp", ra.spp, "samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
-  render->add_option("--hit-samples", ra.hitSamples, "gather samples per camera sample (share its ray and look-ups)")
-      ->check(CLI::Range(1, 1 << 16))->capture_default_str();
-  render->add_option("--max-rejection", ra.maxRejection, "method C: tries before falling back to B")
-      ->check(CLI::Range(1, 1 << 20))->capture_default_str();
-  render->add_option("--nee-sum-limit", ra.neeSumLimit, "nee: sum over emitters up to this many, else pick one by power")
-      ->check(CLI::Range(0, 1 << 30))->capture_default_str();
-  render->add_option("--occluded-weight", ra.occludedWeight,
-                     "links: defensive choice weight of links the solver found occluded (relative to F*L)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  CliBinder renderBind{render};
+  rg::visitOptions(ra.go, renderBind);
   std::string estimatorHelp = "final gather estimator:";
   for (const rg::EstimatorInfo* e : rg::estimatorRegistry())
     estimatorHelp += std::string("\n    ") + e->name + " (" + e->section + "): " + e->help;
-  render->add_option("--estimator", ra.estimator, estimatorHelp)->capture_default_str();
-  render->add_option("--method", ra.method, "links estimator: A area, B solid angle, C cosine box, D analytic")
-      ->capture_default_str();
-  render->add_option("--colour", ra.colour, "links estimator: sum | balance")->capture_default_str();
+  render->get_option("--estimator")->description(estimatorHelp);
 
   std::string exportScenePath, exportDir;
-  double exportPatchSize = 0;
+  rg::MeshOptions exportMesh;
   auto* exp = app.add_subcommand("export", "Write the meshed patches (one PLY per material) and scene.json for another renderer");
   exp->add_option("scene", exportScenePath, "OBJ scene")->required();
   exp->add_option("--dir", exportDir, "output directory")->required();
-  exp->add_option("--patch-size", exportPatchSize, "longest patch edge in scene units (0: as input)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  CliBinder exportBind{exp};
+  rg::visitOptions(exportMesh, exportBind);
 
   auto* opts = app.add_subcommand("options", "List the options of solve and render with their defaults, as JSON");
 
@@ -320,14 +305,15 @@ int main(int argc, char** argv) {
     app.exit(e);  // prints the parser's message and usage
     return rg::exitStatus(rg::ErrorKind::Input);
   }
-  if (*opts) {  // one description of the options, read by the test that keeps VTK and ParaView in step
-    nlohmann::json j;
-    for (CLI::App* sub : {solve, render}) {
-      j[sub->get_name()] = nlohmann::json::array();
+  if (*opts) {  // the option table (read by the test that keeps VTK and ParaView in step), and
+                 // every option each subcommand really has, with CLI11's default
+    nlohmann::json j = nlohmann::json::parse(rg::optionsJson());
+    for (CLI::App* sub : {solve, render, exp}) {
+      j["cli"][sub->get_name()] = nlohmann::json::array();
       for (const CLI::Option* o : sub->get_options()) {
         if (o->get_single_name() == "help") continue;
-        j[sub->get_name()].push_back({{"name", o->get_single_name()}, {"default", o->get_default_str()},
-                                      {"positional", o->get_lnames().empty()}});
+        j["cli"][sub->get_name()].push_back({{"name", o->get_single_name()}, {"default", o->get_default_str()},
+                                             {"positional", o->get_lnames().empty()}});
       }
     }
     std::printf("%s\n", j.dump(2).c_str());
@@ -349,7 +335,7 @@ int main(int argc, char** argv) {
   try {
     if (*solve) return runSolve(common, sa);
     if (*render) return runRender(common, ra);
-    if (*exp) return runExport(exportScenePath, exportPatchSize, exportDir);
+    if (*exp) return runExport(exportScenePath, exportMesh, exportDir);
   } catch (const rg::Error& e) {
     if (e.kind() == rg::ErrorKind::Aborted) {
       const int sig = gSignal.load();

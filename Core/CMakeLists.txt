@@ -4,6 +4,7 @@
 # (images, VTP, reports). Includes name the folder: #include "gather/Estimator.h".
 # CGAL-heavy code lives in scene/Meshing.cpp alone (the build runs on 2 cores).
 set(RG_CORE_SOURCES
+  Options.cpp
   scene/SceneIO.cpp
   scene/Meshing.cpp
   geometry/RayScene.cpp

@@ -1,4 +1,5 @@
 #include "gather/Gather.h"
+#include "Options.h"
 #include "Error.h"
 #include "radiosity/Radiosity.h"
 #include "gather/Estimator.h"
@@ -45,14 +46,10 @@ Vec3 PinholeCamera::direction(double px, double py) const {
 }
 
 void Gatherer::validate(const GatherOptions& o) {
-  findEstimator(o.estimator);
-  if (o.spp < 1 || o.spp > 1 << 20) throw Error("samples per pixel must be in 1..1048576");
+  rg::validate(o);  // the option table's ranges and choices (Options.h)
   if (o.tile < 1) throw Error("tile size must be >= 1");
-  if (o.hitSamples < 1 || o.hitSamples > 1 << 16) throw Error("gather samples per hit must be in 1..65536");
   if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))
     throw Error("samples per pixel times gather samples per hit must be at most 16777216");
-  if (o.maxRejection < 1) throw Error("method C needs at least one try");
-  if (!(o.occludedWeight >= 0)) throw Error("occluded weight must be >= 0");
   PinholeCamera check(o.camera, o.width, o.height);
   (void)check;
 }

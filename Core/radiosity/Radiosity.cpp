@@ -1,5 +1,6 @@
 #include "radiosity/Radiosity.h"
 #include "Error.h"
+#include "Options.h"
 #include "geometry/FormFactor.h"
 #include "geometry/RayScene.h"
 #include "radiosity/Shaft.h"
@@ -47,11 +48,7 @@ constexpr size_t kMaxElements = 20'000'000;
 RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
     : mesh_(mesh), opt_(std::move(opt)), sol_(mesh) {
   if (mesh.patches.empty()) throw Error("radiosity: the mesh has no patches");
-  if (!(opt_.eps > 0) || !std::isfinite(opt_.eps)) throw Error("radiosity: eps must be > 0");
-  if (!(opt_.minAreaRel >= 0)) throw Error("radiosity: minimum area must be >= 0");
-  if (opt_.visRays < 1 || opt_.visRays > 255) throw Error("radiosity: visibility rays must be in 1..255");
-  if (opt_.quadOrder < 1 || opt_.quadOrder > 8) throw Error("radiosity: quadrature order must be in 1..8");
-  if (!(opt_.tolerance > 0)) throw Error("radiosity: tolerance must be > 0");
+  validate(opt_);  // the option table's ranges (Options.h)
 
   std::vector<Polygon> polys;
   polys.reserve(mesh.patches.size());

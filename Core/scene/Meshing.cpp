@@ -2,6 +2,7 @@
 // (they are heavy and the build runs on 2 cores).
 #include "scene/Meshing.h"
 #include "Error.h"
+#include "Options.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
@@ -238,8 +239,7 @@ private:
 
 PatchMesh meshScene(const Scene& scene, const MeshOptions& opt) {
   if (scene.faces.empty()) throw Error("empty scene: no faces");
-  if (!(opt.maxEdge >= 0) || !std::isfinite(opt.maxEdge))
-    throw Error("patch size must be a finite number >= 0");
+  validate(opt);  // the option table (Options.h)
   Mesher m(scene, opt);
   return m.run();
 }

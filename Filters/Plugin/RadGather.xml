@@ -115,7 +115,7 @@
                          number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
           <Entry value="0" text="BFA (pi L F A)"/>
-          <Entry value="1" text="Form factor spread"/>
+          <Entry value="1" text="Spread (of the point form factor)"/>
         </EnumerationDomain>
         <Documentation>Error estimate of a link: brightness-weighted form factor (Hanrahan et
         al.) or the spread of the point form factor over the receiver.</Documentation>

@@ -42,7 +42,7 @@ public:
   ///@{
   /// Refine a link when its error estimate exceeds Eps times the total emitted power.
   /// Default 2e-4.
-  vtkSetClampMacro(Eps, double, 1e-12, 1.0);
+  vtkSetClampMacro(Eps, double, 1e-12, VTK_DOUBLE_MAX);
   vtkGetMacro(Eps, double);
   ///@}
 

@@ -1,0 +1,100 @@
+#pragma once
+// The one options surface: every user-facing option of the mesh, solve and gather stages,
+// declared once, here. Each entry names the field, its command-line spelling, its VTK / ParaView
+// property, its help, and its valid range or choices; the default is the field's initialiser in
+// the options struct. Everything else reads this table:
+//   - the CLI binds its options to the fields with it (Apps/radgather.cpp: CliBinder);
+//   - rg::validate() checks a filled-in struct against it (the solver and the gather call it, so a
+//     VTK filter and the CLI refuse the same values with the same message);
+//   - `radgather options` prints it as JSON (optionsJson()), and Python.options_surface checks
+//     the ParaView XML (names, defaults, ranges, choices) and the VTK setters against that JSON.
+// A visitor V has three members:
+//   template <class T> void number(const OptionInfo&, T& field);       // int, uint64_t, double
+//   template <class E> void choice(const OptionInfo&, E& field, const std::vector<std::pair<std::string, E>>&);
+// (number's range is info.lo..info.hi, with info.loOpen for "> lo").
+#include "gather/Estimator.h"
+#include "gather/Gather.h"
+#include "radiosity/Radiosity.h"
+#include "scene/Meshing.h"
+
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rg {
+
+struct OptionInfo {
+  const char* name;  ///< command line: --name
+  const char* vtk;   ///< VTK filter property and ParaView XML property (Set<vtk>, Get<vtk>)
+  const char* help;
+  double lo = 0, hi = 0;
+  bool loOpen = false;  ///< the range is lo < x <= hi (else lo <= x <= hi)
+};
+
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+template <class V> void visitOptions(MeshOptions& o, V& v) {
+  v.number(OptionInfo{"patch-size", "PatchSize", "longest patch edge in scene units (0: as input)", 0, kNoLimit},
+           o.maxEdge);
+}
+
+template <class V> void visitOptions(RadiosityOptions& o, V& v) {
+  using Oracle = RadiosityOptions::Oracle;
+  v.number(OptionInfo{"eps", "Eps", "refinement threshold, relative to the emitted power (large: no refinement)", 0,
+                      kNoLimit, true},
+           o.eps);
+  v.number(OptionInfo{"min-area", "MinArea", "smallest element area, relative to the scene area", 0, 1},
+           o.minAreaRel);
+  v.number(OptionInfo{"vis-rays", "VisRays", "shadow rays per link", 1, 255}, o.visRays);
+  v.number(OptionInfo{"quad-order", "QuadOrder", "Gauss points per dimension for form factors", 1, 8}, o.quadOrder);
+  v.choice(OptionInfo{"oracle", "Oracle", "refinement oracle: bfa (F*B*A) or spread"}, o.oracle,
+           std::vector<std::pair<std::string, Oracle>>{{"bfa", Oracle::BFA}, {"spread", Oracle::Spread}});
+  v.number(OptionInfo{"tol", "Tolerance", "relative change of total power to stop at", 0, 1, true}, o.tolerance);
+  v.number(OptionInfo{"seed", "Seed", "random seed (the solve's and the gather's)", 0, 2147483647}, o.seed);
+  v.number(OptionInfo{"threads", "Threads", "worker threads (0: all cores)", 0, 1024}, o.threads);
+}
+
+/// The estimator's choices, from the registry (gather/Estimator.h).
+std::vector<std::pair<std::string, std::string>> estimatorChoices();
+
+/// The gather's own options; its seed and threads are the solve's (visitOptions(RadiosityOptions)),
+/// copied by the caller, so that one --seed drives both stages.
+template <class V> void visitOptions(GatherOptions& o, V& v) {
+  v.number(OptionInfo{"spp", "Spp", "samples per pixel", 1, 1 << 20}, o.spp);
+  v.number(OptionInfo{"hit-samples", "HitSamples", "gather samples per camera sample (share its ray and look-ups)",
+                      1, 1 << 16},
+           o.hitSamples);
+  v.number(OptionInfo{"max-rejection", "MaxRejection", "method C: tries before falling back to B", 1, 1 << 20},
+           o.maxRejection);
+  v.number(OptionInfo{"nee-sum-limit", "NeeSumLimit",
+                      "nee: sum over emitters up to this many, else pick one by power", 0, 1 << 30},
+           o.neeSumLimit);
+  v.number(OptionInfo{"occluded-weight", "OccludedWeight",
+                      "links: defensive choice weight of links the solver found occluded (relative to F*L)", 0, 1},
+           o.occludedWeight);
+  v.choice(OptionInfo{"estimator", "Estimator", "final gather estimator (radgather estimators lists them)"},
+           o.estimator, estimatorChoices());
+  v.choice(OptionInfo{"method", "Method", "links estimator: A area, B solid angle, C cosine box, D analytic"},
+           o.method,
+           std::vector<std::pair<std::string, Method>>{
+               {"A", Method::A}, {"B", Method::B}, {"C", Method::C}, {"D", Method::D}});
+  v.choice(OptionInfo{"colour", "Colour", "links estimator: sum | balance"}, o.colour,
+           std::vector<std::pair<std::string, ColourMode>>{{"sum", ColourMode::Sum},
+                                                           {"balance", ColourMode::Balance}});
+}
+
+/// Empty if x is in the option's range, else the message ("eps (Eps) must be in (0, 1], got 2").
+std::string rangeError(const OptionInfo& i, double x);
+
+/// Checks every field against the table; throws rg::Error (input) naming the option, e.g.
+/// "eps (Eps) must be in (0, 1], got 2".
+void validate(const MeshOptions& o);
+void validate(const RadiosityOptions& o);
+void validate(const GatherOptions& o);
+
+/// The table as JSON: {"mesh": [...], "solve": [...], "gather": [...]}, each entry with name,
+/// vtk, help, type (int, real, choice), default, and lo/hi/lo_open or choices.
+std::string optionsJson();
+
+} // namespace rg
