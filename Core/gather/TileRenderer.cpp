@@ -67,7 +67,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     RayCounts rays;
     HitCache cache;
     std::vector<double> pix, dirs;
-    std::vector<int> order(N);
+    std::vector<int> order(N), dirOrder(N * K);
     for (int py = ty * T; py < std::min(H, (ty + 1) * T); ++py)
       for (int px = tx * T; px < std::min(W, (tx + 1) * T); ++px) {
         const uint64_t pixel = uint64_t(py) * uint64_t(W) + uint64_t(px);
@@ -75,7 +75,14 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
         stratified2D(N, rng, pix);
         stratified2D(N * K, rng, dirs);
         std::iota(order.begin(), order.end(), 0);
-        shuffle(order, rng);  // decorrelate the pixel strata from the direction strata
+        shuffle(order, rng);  // decorrelate the pixel strata from the gather strata
+        // A sample's discrete stratum (c.stratum: which link, which emitter) and its direction
+        // pair (c.u) must be independent: taken from the same index, a link that owns strata
+        // 0..7 of 16 would only ever see the first half of the pair's square, and its estimate
+        // is biased wherever visibility or radiance varies over its source (method B was 0.4%
+        // dark in the occluded room). So the pairs go through a permutation of their own.
+        std::iota(dirOrder.begin(), dirOrder.end(), 0);
+        shuffle(dirOrder, rng);
         PixelStats ps;
         for (int i = 0; i < N; ++i) {
           Vec3 d = cam.direction(px + pix[2 * i], py + pix[2 * i + 1]);
@@ -91,8 +98,8 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
             SampleContext c(rng, rays);
             if (K == 1 || g.isDisplay()) {
               const int s = order[i];
-              c.u[0] = dirs[2 * s];
-              c.u[1] = dirs[2 * s + 1];
+              c.u[0] = dirs[2 * dirOrder[s]];
+              c.u[1] = dirs[2 * dirOrder[s] + 1];
               c.stratum = s;
               c.strata = N;
               v = g.radiance(p, c);
@@ -108,8 +115,8 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
               RGB I(0.0);
               for (int k = 0; k < K; ++k) {
                 const int s = order[i] * K + k;
-                c.u[0] = dirs[2 * s];
-                c.u[1] = dirs[2 * s + 1];
+                c.u[0] = dirs[2 * dirOrder[s]];
+                c.u[1] = dirs[2 * dirOrder[s] + 1];
                 c.stratum = s;
                 I += g.irradiance(p, c);
               }

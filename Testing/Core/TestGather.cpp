@@ -4,6 +4,7 @@
 #include "gather/Gather.h"
 #include "scene/Meshing.h"
 #include "radiosity/Radiosity.h"
+#include "radiosity/Solution.h"
 #include "sampling/Sampling.h"
 #include "gather/Estimator.h"
 #include "TestScenes.h"
@@ -390,4 +391,117 @@ TEST(GatherSolution, RestoredSolutionRendersTheSameImage) {
   std::vector<Element> el = s.elements();
   el[0].parent = 3;
   EXPECT_THROW(RadiositySolution::restore(mesh, el, s.links()), Error);
+}
+
+namespace {
+// The whole renderer, not single points: the pixel strata, the gather strata and the link
+// choice interact there (method B was biased by 0.4% in the occluded room when a sample's link
+// stratum and its direction pair shared an index; the point tests above draw both freely and
+// could not see it).
+//
+// Heavy-tail-robust comparison of two images of the same scene: the image is cut into tiles of
+// 8x8 pixels, and each tile's mean difference d_t = mean(a) - mean(b) is one batch. The batches
+// are independent (disjoint pixels, independent random streams) with mean 0 if both estimators
+// are unbiased, whatever the tile shows. z = mean(d) / (sd(d) / sqrt(T)).
+struct Agreement { double relDiff, relSe, z; };
+Agreement compareImages(const Image& a, const Image& b) {
+  const int W = a.width, H = a.height, T = 8;
+  std::vector<double> d;
+  double meanB = 0;
+  for (int ty = 0; ty + T <= H; ty += T)
+    for (int tx = 0; tx + T <= W; tx += T) {
+      double s = 0;
+      for (int y = ty; y < ty + T; ++y)
+        for (int x = tx; x < tx + T; ++x)
+          for (int c = 0; c < 3; ++c) {
+            const size_t i = 3 * (size_t(y) * W + x) + c;
+            s += a.rgb[i] - b.rgb[i];
+            meanB += b.rgb[i];
+          }
+      d.push_back(s / (T * T));
+    }
+  const double n = double(d.size());
+  meanB /= n * T * T;
+  double m = 0, v = 0;
+  for (double x : d) m += x / n;
+  for (double x : d) v += (x - m) * (x - m) / (n - 1);
+  const double se = std::sqrt(v / n);
+  return {m / meanB, se / meanB, m / se};
+}
+
+void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size) {
+  RadiosityOptions ro;
+  ro.threads = 2;
+  RadiositySolver s(mesh, ro);
+  s.solve();
+  ASSERT_GT(s.stats().linksPartial, 0) << "the scene must have partly occluded links";
+  auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
+                    uint64_t seed) {
+    GatherOptions o = opts(e, m, c);
+    o.camera = cam;
+    o.width = o.height = size;
+    o.spp = spp;
+    o.hitSamples = K;
+    o.seed = seed;
+    o.threads = 2;
+    Gatherer g(sol, o);
+    return g.render();
+  };
+  // Each pixel's emitted part: the flat display of a solution whose radiance is Le, through the
+  // same camera samples (same seed and spp). A pdf 1% off scales the rest, the gathered part.
+  std::vector<Element> emitting = s.solution().elements();
+  for (Element& e : emitting) e.L = e.Le;
+  const RadiositySolution le = RadiositySolution::restore(mesh, emitting, s.solution().links());
+  const Image emitted = render(le, "flat", Method::B, ColourMode::Sum, 64, 1, 7);
+  // NEE is the reference: it shares no table, stratum or sampler with the link estimator.
+  // One seed for all: the camera samples (64 per pixel) are then the same in every image, and
+  // the pixel-footprint noise (the edges of the lights) cancels in the differences. The gather
+  // draws differ, so each difference still has its estimator's own noise, which sd(d) measures.
+  const Image ref = render(s.solution(), "nee", Method::B, ColourMode::Sum, 64, 1, 7);
+  // Gather samples per camera sample K: 1 or 4 (K shares the camera ray and the samplers); the
+  // hemisphere, far noisier, 16. Not
+  // here: formfactors, which
+  // draws no stratum and no pixel pair (its point test above covers it) and costs a sum over
+  // every link per sample.
+  struct Cfg { std::string e; Method m; ColourMode c; int spp, K; };
+  const Cfg cfgs[] = {
+      {"links", Method::A, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 1},
+      {"links", Method::B, ColourMode::Sum, 64, 1},     {"links", Method::C, ColourMode::Balance, 64, 1},
+      {"links", Method::D, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 4},
+      {"links", Method::C, ColourMode::Sum, 64, 4},     {"hemisphere", Method::B, ColourMode::Sum, 64, 16},
+      {"nee", Method::B, ColourMode::Sum, 64, 4},
+  };
+  for (const Cfg& c : cfgs) {
+    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7);
+    const Agreement a = compareImages(img, ref);
+    if (getenv("RG_VERBOSE"))
+      printf("%-12s %s %-8s K=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(), methodName(c.m),
+             colourName(c.c), c.K, 100 * a.relDiff, 100 * a.relSe, a.z);
+    // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
+    EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
+                                  << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";
+    // Power: the same image with its pdf off by 1% (every estimate 1% too large) must fail.
+    for (size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = emitted.rgb[i] + 1.01f * (img.rgb[i] - emitted.rgb[i]);
+    const double zOff = compareImages(img, ref).z;
+    if (getenv("RG_VERBOSE")) printf("    with the pdf 1%% off: z %+.2f\n", zOff);
+    EXPECT_GT(std::abs(zOff), 4.5)
+        << c.e << " " << methodName(c.m) << ": too few samples to see a pdf 1% off";
+  }
+}
+} // namespace
+
+// Every estimator and method, at the default solve, renders the same image mean as NEE in the
+// closed two-light room with a free-standing partition and a table of thin boxes (Data/).
+TEST(GatherImages, EveryEstimatorAgreesOnTheOccludedRoom) {
+  Scene sc = loadScene(RG_DATA_DIR "/occluded_room.obj");
+  ASSERT_TRUE(sc.camera.has_value());
+  expectImageMeansAgree(meshScene(sc), *sc.camera, 128);
+}
+
+// The same on the closed box with a ceiling light and a floating blocker (partly visible links
+// on the floor), seen from inside.
+TEST(GatherImages, EveryEstimatorAgreesOnTheBlockedBox) {
+  MeshOptions mo;
+  mo.maxEdge = 0.25;
+  expectImageMeansAgree(meshScene(occludedScene(), mo), opts("nee").camera, 128);
 }
