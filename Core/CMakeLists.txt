@@ -26,8 +26,10 @@ set(RG_CORE_SOURCES
   gather/Registry.cpp
   gather/Hemisphere.cpp
   gather/NextEvent.cpp
+  gather/DirectLight.cpp
   gather/FormFactors.cpp
   gather/LinkImportance.cpp
+  gather/LinkMis.cpp
   gather/RadiosityDisplay.cpp
   gather/TileRenderer.cpp
 )

@@ -73,6 +73,9 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
   v.number(OptionInfo{"occluded-weight", "OccludedWeight",
                       "links: defensive choice weight of links the solver found occluded (relative to F*L)", 0, 1},
            o.occludedWeight);
+  v.number(OptionInfo{"mis-hemisphere", "MisHemisphere",
+                      "mis: probability of the cosine-hemisphere strategy (else links, method B)", 0, 1, true},
+           o.misHemisphere);
   v.choice(OptionInfo{"estimator", "Estimator", "final gather estimator (radgather estimators lists them)"},
            o.estimator, estimatorChoices());
   v.choice(OptionInfo{"method", "Method", "links estimator: A area, B solid angle, C cosine box, D analytic"},

@@ -41,6 +41,8 @@ struct EstimatorInfo {
   /// Exactly one of the two factories is set.
   std::unique_ptr<IrradianceEstimator> (*make)(const GatherKernel&, const GatherOptions&);
   std::unique_ptr<RadianceDisplay> (*makeDisplay)(const GatherKernel&, const GatherOptions&);
+  /// The link tables choose by F_pj vis_pj (L_j - Le_j): the estimator takes the emitters apart.
+  bool indirectTables = false;
 };
 
 /// Every estimator, in a fixed order (the index is vtkRGGather's Estimator value).

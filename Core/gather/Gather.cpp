@@ -60,7 +60,7 @@ Gatherer::Gatherer(const RadiositySolution& s, GatherOptions opt) : s_(s), opt_(
   validate(opt_);
   info_ = &findEstimator(opt_.estimator);
   opt_.estimator = info_->name;  // canonical spelling
-  kernel_ = std::make_unique<GatherKernel>(s_, opt_.occludedWeight);
+  kernel_ = std::make_unique<GatherKernel>(s_, opt_.occludedWeight, info_->indirectTables);
   if (info_->make) estimator_ = info_->make(*kernel_, opt_);
   else display_ = info_->makeDisplay(*kernel_, opt_);
 }

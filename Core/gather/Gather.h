@@ -24,10 +24,6 @@ class IrradianceEstimator;
 class RadianceDisplay;
 struct EstimatorInfo;
 
-enum class ColourMode { Sum, Balance };
-const char* colourName(ColourMode c);
-/// Parses sum, balance (case-insensitive); throws rg::Error.
-ColourMode parseColour(const std::string& s);
 
 struct GatherOptions {
   /// A name of estimatorRegistry() (gather/Estimator.h): hemisphere, nee, formfactors, links,
@@ -50,6 +46,9 @@ struct GatherOptions {
   /// Next-event estimation sums over all emitter patches up to this many; with more, each
   /// sample picks one emitter with probability proportional to its power.
   int neeSumLimit = 8;
+  /// mis: the probability of the cosine-hemisphere strategy (else link importance, method B);
+  /// the balance heuristic bounds every sample's weight by pi L~ / misHemisphere.
+  double misHemisphere = 0.3;
   Camera camera;
   std::function<bool(double)> progress;  ///< fraction done; return false to abort
 };

@@ -15,7 +15,8 @@ double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3&
 
 
 
-GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight) : s_(s), occludedWeight_(occludedWeight) {
+GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight, bool indirect)
+    : s_(s), occludedWeight_(occludedWeight), indirect_(indirect) {
   const auto& el = s_.elements();
   sampling_.resize(el.size());
   for (size_t i = 0; i < el.size(); ++i) {
@@ -53,7 +54,9 @@ const LinkTable& GatherKernel::table(int leaf) const {
         // P_j ~ F_pj * vis_pj * L_j (paper eq. 7, with the link's visibility); links found
         // occluded keep a small defensive weight, so the estimator stays unbiased.
         const double vw = l->vis > 0 ? double(l->vis) : occludedWeight_;
-        const RGB& L = el[l->source].L;
+        RGB L = el[l->source].L;
+        if (indirect_)
+          for (int c = 0; c < 3; ++c) L[c] = std::max(0.0, L[c] - el[l->source].Le[c]);
         double sum = 0;
         for (int c = 0; c < 3; ++c) {
           double wc = l->F * vw * L[c];
@@ -65,6 +68,9 @@ const LinkTable& GatherKernel::table(int leaf) const {
       }
     }
     const size_t n = t->entries.size();
+    t->bySource.reserve(n);
+    for (size_t i = 0; i < n; ++i) t->bySource.emplace_back(t->entries[i].source, int32_t(i));
+    std::sort(t->bySource.begin(), t->bySource.end());
     for (int c = 0; c < 4; ++c) t->cells[c].assign(n, LinkTable::Cell{1.0, 0});
     for (int c = 0; c < 4; ++c) {
       AliasTable at(w[c]);
@@ -78,7 +84,8 @@ const LinkTable& GatherKernel::table(int leaf) const {
       }
     }
     tablesBuilt_.fetch_add(1, std::memory_order_relaxed);
-    tableBytes_.fetch_add(n * (sizeof(LinkTable::Entry) + 4 * sizeof(LinkTable::Cell)), std::memory_order_relaxed);
+    tableBytes_.fetch_add(n * (sizeof(LinkTable::Entry) + 4 * sizeof(LinkTable::Cell) + 2 * sizeof(int32_t)),
+                          std::memory_order_relaxed);
     tables_[leaf] = std::move(t);
   });
   return *tables_[leaf];
@@ -119,11 +126,12 @@ RGB GatherKernel::analyticIrradiance(const Vec3& x, int leaf) const {
   return sum;
 }
 
-RGB GatherKernel::sampleTerm(const Vec3& x, int j, const Vec3& dir, double& t) const {
+RGB GatherKernel::sampleTerm(const Vec3& x, int j, const Vec3& dir, double& t, bool minusEmission) const {
   const Element& e = s_.elements()[j];
   t = planeDistance(x, dir, e.poly, e.normal);
   if (!(t > 0)) return RGB(0.0);
-  return s_.elements()[locateLeaf(j, x + t * dir)].L;
+  const Element& leaf = s_.elements()[locateLeaf(j, x + t * dir)];
+  return minusEmission ? leaf.L - leaf.Le : leaf.L;
 }
 
 void GatherKernel::flushShadows(ShadowBatch& b) const {

@@ -11,11 +11,13 @@
 #include "radiosity/Solution.h"
 #include "sampling/Sampling.h"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <utility>
 #include <vector>
 #include <glm/vec2.hpp>
 
@@ -93,9 +95,15 @@ struct LinkTable {
     int32_t alias;
   };
   std::vector<Entry> entries;
+  std::vector<std::pair<int32_t, int32_t>> bySource;  // (source, entry), sorted: findSource
   std::vector<Cell> cells[4];  // alias tables: channels 0..2 and 3 = summed channels
   bool empty[4] = {true, true, true, true};
   RGB P;                       // sum_j F_j vis_j L_j^c
+  /// The entry whose source is element s, or -1.
+  int findSource(int s) const {
+    auto it = std::lower_bound(bySource.begin(), bySource.end(), std::make_pair(int32_t(s), int32_t(-1)));
+    return it != bySource.end() && it->first == s ? it->second : -1;
+  }
   int sample(int c, double u, double& pmf) const {
     const int n = static_cast<int>(entries.size());
     double scaled = u * n;
@@ -116,7 +124,9 @@ class GatherKernel {
 public:
   /// occludedWeight: the defensive choice weight of links the solver found occluded, relative
   /// to F*L (keeps link importance sampling unbiased if the solver's rays missed a gap).
-  GatherKernel(const RadiositySolution& s, double occludedWeight);
+  /// indirect: the tables weigh links by L_j - Le_j instead of L_j (for estimators that sample
+  /// the emitters apart).
+  GatherKernel(const RadiositySolution& s, double occludedWeight, bool indirect = false);
   ~GatherKernel();
 
   const RadiositySolution& solution() const { return s_; }
@@ -144,7 +154,7 @@ public:
   RGB analyticIrradiance(const Vec3& x, int leaf) const;
   /// L~ where the direction dir from x meets source's plane, located among its leaves; t
   /// returns the distance (<= 0: the plane is not ahead, and the value is 0). No visibility.
-  RGB sampleTerm(const Vec3& x, int source, const Vec3& dir, double& t) const;
+  RGB sampleTerm(const Vec3& x, int source, const Vec3& dir, double& t, bool minusEmission = false) const;
 
   /// The one shadow-ray path: `value` if y (normal ny) is visible from x (normal nx), counted
   /// in c.rays; with c.batch the ray is deferred (0 is returned, the value lands in the batch).
@@ -166,6 +176,7 @@ private:
 
   const RadiositySolution& s_;
   double occludedWeight_;
+  bool indirect_;
   mutable std::vector<std::unique_ptr<LinkTable>> tables_;
   mutable std::unique_ptr<std::once_flag[]> tableOnce_;
   mutable std::atomic<uint64_t> tablesBuilt_{0};

@@ -16,28 +16,8 @@ public:
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     const LinkTable& tb = k_.table(p.leaf);
     if (tb.empty[3]) return RGB(0.0);
-    int j = -1;
     double pj = 0;
-    const double uc = c.strata > 1 ? (c.stratum + c.rng.uniform()) / c.strata : c.rng.uniform();
-    if (colour_ == ColourMode::Sum) {
-      j = tb.sample(3, uc, pj);
-    } else {
-      // Balance heuristic (Veach & Guibas 1995) over the three channel pdfs, with the pixel's
-      // samples allotted to the channels in proportion to P^c (stratified over the pixel):
-      // weight 1 / sum_c (n_c/N) P^c_j.
-      const double tot = tb.P.sum();
-      double acc = 0;
-      int ch = 2;
-      for (int ci = 0; ci < 3; ++ci) {
-        acc += tb.P[ci] / tot;
-        if (uc < acc) { ch = ci; break; }
-      }
-      while (tb.empty[ch]) ch = (ch + 1) % 3;
-      double unused;
-      j = tb.sample(ch, c.rng.uniform(), unused);
-      const auto& pm = tb.entries[j].pmf;
-      pj = (tb.P[0] * pm[0] + tb.P[1] * pm[1] + tb.P[2] * pm[2]) / tot;
-    }
+    const int j = chooseLink(tb, colour_, c, pj);
     if (j < 0 || !(pj > 0)) return RGB(0.0);
     const auto& e = tb.entries[j];
     return estimateLink(k_, p, LinkTerm{e.source, e.full != 0, 1.0 / pj, true}, method_, maxRejection_, c);

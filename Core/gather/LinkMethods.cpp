@@ -20,6 +20,34 @@ Method parseMethod(const std::string& s) {
   throw Error("unknown method '" + s + "' (A, B, C, D)");
 }
 
+int chooseLink(const LinkTable& tb, ColourMode colour, SampleContext& c, double& pj) {
+  pj = 0;
+  if (tb.empty[3]) return -1;
+  const double uc = c.strata > 1 ? (c.stratum + c.rng.uniform()) / c.strata : c.rng.uniform();
+  if (colour == ColourMode::Sum) return tb.sample(3, uc, pj);
+  // Balance heuristic (Veach & Guibas 1995) over the three channel pdfs, with the pixel's
+  // samples allotted to the channels in proportion to P^c (stratified over the pixel):
+  // weight 1 / sum_c (n_c/N) P^c_j.
+  const double tot = tb.P.sum();
+  double acc = 0;
+  int ch = 2;
+  for (int ci = 0; ci < 3; ++ci) {
+    acc += tb.P[ci] / tot;
+    if (uc < acc) { ch = ci; break; }
+  }
+  while (tb.empty[ch]) ch = (ch + 1) % 3;
+  double unused;
+  const int j = tb.sample(ch, c.rng.uniform(), unused);
+  pj = linkChoicePmf(tb, j, colour);
+  return j;
+}
+
+double linkChoicePmf(const LinkTable& tb, int j, ColourMode colour) {
+  const auto& pm = tb.entries[j].pmf;
+  if (colour == ColourMode::Sum) return pm[3];
+  return (tb.P[0] * pm[0] + tb.P[1] * pm[1] + tb.P[2] * pm[2]) / tb.P.sum();
+}
+
 namespace {
 
 // A: a point uniform in j's area. Descend to a leaf choosing children by area (one uniform,

@@ -13,6 +13,21 @@ const char* methodName(Method m);
 /// Parses A, B, C, D (case-insensitive); throws rg::Error.
 Method parseMethod(const std::string& s);
 
+/// How the link choice treats the three colour channels: one pdf from the summed channels, or
+/// the balance heuristic over the channels' pdfs.
+enum class ColourMode { Sum, Balance };
+const char* colourName(ColourMode c);
+/// Parses sum, balance (case-insensitive); throws rg::Error.
+ColourMode parseColour(const std::string& s);
+
+/// Step 1 of the paper's section 3: a link of the table chosen with P_j ~ F_pj vis_pj L_j, by
+/// the summed channels or (Balance) by one channel allotted in proportion to P^c, the pixel's
+/// samples stratified over the choice (c.stratum of c.strata). Returns the entry (-1: none) and
+/// its probability pj, the mixture's (linkChoicePmf).
+int chooseLink(const LinkTable& tb, ColourMode colour, SampleContext& c, double& pj);
+/// The probability that chooseLink returns entry j.
+double linkChoicePmf(const LinkTable& tb, int j, ColourMode colour);
+
 /// The term to estimate: the link's source element, whether the solver proved it fully
 /// visible, the weight that multiplies the estimate (1/P_j when the link was chosen with
 /// probability P_j), and whether the sampler may take the pixel's stratified pair c.u (else

@@ -1,6 +1,7 @@
 // 2.2: next-event estimation (paper Fig. 2). L~ = L~e + (L~ - L~e): the emitters by one
 // solid-angle sample each (all of them up to GatherOptions::neeSumLimit, else one chosen by
 // power) with a shadow ray, plus a cosine hemisphere sample of L~ - L~e.
+#include "gather/DirectLight.h"
 #include "gather/Estimator.h"
 #include "gather/Gather.h"
 #include "radiosity/Radiosity.h"
@@ -9,47 +10,16 @@ namespace rg {
 namespace {
 class NextEvent final : public IrradianceEstimator {
 public:
-  NextEvent(const GatherKernel& k, const GatherOptions& o) : k_(k) {
-    const auto& el = k.elements();
-    std::vector<double> power;
-    for (int p = 0; p < k.patches(); ++p)
-      if (!el[p].Le.isBlack()) {
-        emitters_.push_back(p);
-        power.push_back(el[p].Le.sum() * el[p].area);
-      }
-    if (int(emitters_.size()) > o.neeSumLimit) table_ = std::make_unique<AliasTable>(power);
-  }
+  NextEvent(const GatherKernel& k, const GatherOptions& o) : k_(k), direct_(k, o.neeSumLimit) {}
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
-    RGB direct(0.0);
-    if (table_) {
-      double pe = 0;
-      int k = table_->sample(c.rng.uniform(), &pe);
-      if (k >= 0 && pe > 0) direct = light(p, emitters_[k], 1.0 / pe, c);
-    } else {
-      for (int e : emitters_) direct += light(p, e, 1.0, c);
-    }
+    RGB direct = direct_.estimate(p, c);
     return direct + k_.cosineGather(p, c, true);
   }
 
 private:
-  // One solid-angle sample of emitter patch e's Le, weighted by w, with its shadow ray.
-  RGB light(const GatherPoint& p, int e, double w, SampleContext& c) const {
-    const Element& em = k_.elements()[e];
-    SolidAngleSampler sa(p.x, em.poly);
-    if (!sa.valid()) return RGB(0.0);
-    const double u1 = c.rng.uniform(), u2 = c.rng.uniform();
-    Vec3 d = sa.sample(u1, u2);
-    double cs = glm::dot(d, p.n);
-    if (cs <= 0) return RGB(0.0);
-    double t = planeDistance(p.x, d, em.poly, em.normal);
-    if (!(t > 0)) return RGB(0.0);
-    return k_.shadowed(p.x, p.n, p.x + t * d, em.normal, em.Le * (w * sa.solidAngle() * cs), c);
-  }
-
   const GatherKernel& k_;
-  std::vector<int> emitters_;           ///< patches with emission
-  std::unique_ptr<AliasTable> table_;   ///< emitters by power, when there are many
+  DirectLight direct_;
 };
 std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {
   return std::make_unique<NextEvent>(k, o);

@@ -10,13 +10,14 @@ extern const EstimatorInfo kHemisphereEstimator;   // gather/Hemisphere.cpp
 extern const EstimatorInfo kNextEventEstimator;    // gather/NextEvent.cpp
 extern const EstimatorInfo kFormFactorEstimator;   // gather/FormFactors.cpp
 extern const EstimatorInfo kLinkEstimator;         // gather/LinkImportance.cpp
+extern const EstimatorInfo kLinkMisEstimator;      // gather/LinkMis.cpp
 extern const EstimatorInfo kFlatDisplay;           // gather/RadiosityDisplay.cpp
 extern const EstimatorInfo kGouraudDisplay;        // gather/RadiosityDisplay.cpp
 
 const std::vector<const EstimatorInfo*>& estimatorRegistry() {
   static const std::vector<const EstimatorInfo*> all = {
       &kHemisphereEstimator, &kNextEventEstimator, &kFormFactorEstimator,
-      &kLinkEstimator,       &kFlatDisplay,        &kGouraudDisplay,
+      &kLinkEstimator,       &kFlatDisplay,        &kGouraudDisplay,      &kLinkMisEstimator,
   };
   return all;
 }

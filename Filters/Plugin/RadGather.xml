@@ -190,6 +190,7 @@
           <Entry value="3" text="Link importance sampling"/>
           <Entry value="4" text="Radiosity (flat)"/>
           <Entry value="5" text="Radiosity (Gouraud)"/>
+          <Entry value="6" text="Links + hemisphere (MIS)"/>
         </EnumerationDomain>
         <Documentation>Monte Carlo estimator of the irradiance at each visible point.</Documentation>
       </IntVectorProperty>
@@ -233,6 +234,13 @@
         <Documentation>Next-event estimation sums over all emitter patches up to this many, else
           picks one by power per sample.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="MisHemisphere" label="MIS Hemisphere Probability" command="SetMisHemisphere"
+                            number_of_elements="1" default_values="0.3">
+        <DoubleRangeDomain name="range" min="0.01" max="1"/>
+        <Documentation>MIS estimator: the probability that a sample takes the cosine-hemisphere
+          strategy rather than a link (method B). The balance heuristic bounds every weight by
+          pi L / this value.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1" max="256"/>

@@ -158,6 +158,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.occludedWeight = this->OccludedWeight;
     go.maxRejection = this->MaxRejection;
     go.neeSumLimit = this->NeeSumLimit;
+    go.misHemisphere = this->MisHemisphere;
     if (this->Camera)
     {
       double v[3];
@@ -202,6 +203,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "HitSamples: " << this->HitSamples << "\n"
      << indent << "MaxRejection: " << this->MaxRejection << "\n"
      << indent << "NeeSumLimit: " << this->NeeSumLimit << "\n"
+     << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "Size: " << this->Width << " x " << this->Height << "\n"

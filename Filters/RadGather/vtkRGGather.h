@@ -43,7 +43,8 @@ public:
     FORM_FACTORS,    ///< "formfactors": sum over the links of L_j F(dA_x -> j)
     LINKS,           ///< "links": link importance sampling, then Method (default)
     FLAT,            ///< "flat": the radiosity solution, constant per element
-    GOURAUD          ///< "gouraud": the radiosity solution, interpolated
+    GOURAUD,         ///< "gouraud": the radiosity solution, interpolated
+    MIS              ///< "mis": links (method B) + cosine hemisphere, one-sample MIS
   };
   enum MethodType
   {
@@ -64,8 +65,8 @@ public:
 
   ///@{
   /// Estimator, one of EstimatorType; default LINKS. SetEstimatorName takes the registry's
-  /// names (hemisphere, nee, formfactors, links, flat, gouraud).
-  vtkSetClampMacro(Estimator, int, HEMISPHERE, GOURAUD);
+  /// names (hemisphere, nee, formfactors, links, flat, gouraud, mis).
+  vtkSetClampMacro(Estimator, int, HEMISPHERE, MIS);
   vtkGetMacro(Estimator, int);
   void SetEstimatorName(const char* name);
   const char* GetEstimatorName();
@@ -139,6 +140,12 @@ public:
   ///@}
 
   ///@{
+  /// mis: probability of the cosine-hemisphere strategy (else links, method B); default 0.3.
+  vtkSetClampMacro(MisHemisphere, double, 1e-9, 1.0);
+  vtkGetMacro(MisHemisphere, double);
+  ///@}
+
+  ///@{
   /// Camera used when no vtkCamera is set and the input has no scene camera (or
   /// UseSceneCamera is off). FovY is the vertical field of view in degrees.
   vtkSetVector3Macro(Eye, double);
@@ -186,6 +193,7 @@ protected:
   double OccludedWeight = 0.01;
   int MaxRejection = 16;
   int NeeSumLimit = 8;
+  double MisHemisphere = 0.3;
   // rg::Camera's defaults (no scene's in particular).
   double Eye[3] = { 0.0, 0.0, 0.0 };
   double Target[3] = { 0.0, 0.0, 1.0 };

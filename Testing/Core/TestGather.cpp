@@ -469,7 +469,8 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size) {
       {"links", Method::B, ColourMode::Sum, 64, 1},     {"links", Method::C, ColourMode::Balance, 64, 1},
       {"links", Method::D, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 4},
       {"links", Method::C, ColourMode::Sum, 64, 4},     {"hemisphere", Method::B, ColourMode::Sum, 64, 16},
-      {"nee", Method::B, ColourMode::Sum, 64, 4},
+      {"nee", Method::B, ColourMode::Sum, 64, 4},     {"mis", Method::B, ColourMode::Balance, 64, 1},
+      {"mis", Method::B, ColourMode::Sum, 64, 4},
   };
   for (const Cfg& c : cfgs) {
     Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7);

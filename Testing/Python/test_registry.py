@@ -27,9 +27,9 @@ def xml_entries(prop):
 
 def test_registry_is_complete():
     reg = registry()
-    assert [e["name"] for e in reg] == ["hemisphere", "nee", "formfactors", "links", "flat", "gouraud"]
+    assert [e["name"] for e in reg] == ["hemisphere", "nee", "formfactors", "links", "flat", "gouraud", "mis"]
     for e in reg:
-        assert e["label"] and e["help"] and e["section"].startswith("2.")
+        assert e["label"] and e["help"] and (e["section"].startswith("2.") or e["section"] == "new")
     assert [e["name"] for e in reg if e["uses_method"]] == ["links"]
     assert [e["name"] for e in reg if e["display"]] == ["flat", "gouraud"]
 
@@ -51,6 +51,6 @@ def test_vtk_filter_matches_registry():
         assert g.GetEstimatorName() == e["name"]
         g.SetEstimatorName(e["name"].upper())
         assert g.GetEstimator() == i
-    assert radgather.vtkRGGather.GOURAUD == len(reg) - 1
+    assert radgather.vtkRGGather.MIS == len(reg) - 1
     g.SetEstimator(len(reg))  # clamped
     assert g.GetEstimator() == len(reg) - 1

@@ -1,0 +1,111 @@
+// "mis": the emitters apart, as next-event estimation does (DirectLight: every emitter patch,
+// one solid-angle sample each), and the rest, L~ - L~e, by link importance sampling (method B,
+// links chosen by F_pj vis_pj (L_j - Le_j)) and cosine-hemisphere sampling, combined by
+// one-sample multiple importance sampling with the balance heuristic (Veach & Guibas 1995).
+//
+// For the rest, each sample picks the hemisphere strategy with probability a (GatherOptions::misHemisphere),
+// else the link strategy (a link j with P_j ~ F_pj vis_pj L_j, then a direction uniform in j's
+// solid angle Omega_j). Either way the estimate of I = integral L~ cos dw is
+//     f(w) / (a cos/pi + (1-a) P_j/Omega_j),   f = (L~ - L~e)(y) cos(theta_x),
+// where j is the link whose source holds the point y seen in direction w. In hierarchical
+// radiosity every pair (x, y) is carried by exactly one link of x's leaf or its ancestors, so j
+// is found by walking up from y's leaf (LinkTable::findSource); a point that no link carries has
+// P_j = 0 and only the hemisphere strategy sees it.
+//
+// Why: the link estimator's weight Omega_j/P_j is unbounded where the point form factor F(x->j)
+// is far above the receiver's average F_pj (near creases and shared edges), and where a link the
+// solver found occluded is visible from x (weight 1/occludedWeight). Here every weight is at
+// most pi L~/(a cos) * cos = pi L~ / a: the heavy tails are cut at the cost of a fraction a of
+// samples that ignore the links' knowledge.
+#include "gather/DirectLight.h"
+#include "gather/Estimator.h"
+#include "gather/Gather.h"
+#include "gather/LinkMethods.h"
+#include "geometry/RayScene.h"
+#include "radiosity/Radiosity.h"
+
+namespace rg {
+namespace {
+class LinkMis final : public IrradianceEstimator {
+public:
+  LinkMis(const GatherKernel& k, const GatherOptions& o)
+      : k_(k), direct_(k, o.neeSumLimit), colour_(o.colour), a_(o.misHemisphere) {}
+
+  RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
+    const RGB direct = direct_.estimate(p, c);
+    const LinkTable& tb = k_.table(p.leaf);
+    if (tb.empty[3]) return direct + k_.cosineGather(p, c, true);  // no indirect links: the hemisphere
+    if (c.rng.uniform() < a_) return direct + hemisphere(p, tb, c);
+    return direct + link(p, tb, c);
+  }
+
+private:
+  double mixture(double cosx, double pLink) const { return a_ * cosx / kPi + (1 - a_) * pLink; }
+
+  // P_j / Omega_j for the link whose source holds the leaf `leaf` (0 if none).
+  double linkPdf(const GatherPoint& p, const LinkTable& tb, int leaf, SampleContext& c) const {
+    const auto& el = k_.elements();
+    for (int a = leaf; a >= 0; a = el[a].parent) {
+      const int e = tb.findSource(a);
+      if (e < 0) continue;
+      SolidAngleSampler local;
+      const SolidAngleSampler& sa = k_.solidAngleSampler(p.x, a, c, local);
+      if (!sa.valid()) return 0;
+      return linkChoicePmf(tb, e, colour_) / sa.solidAngle();
+    }
+    return 0;
+  }
+
+  RGB hemisphere(const GatherPoint& p, const LinkTable& tb, SampleContext& c) const {
+    const auto& el = k_.elements();
+    const RayScene& rs = k_.rayScene();
+    Vec3 t, b;
+    makeFrame(p.n, t, b);
+    const Vec3 l = sampleCosineHemisphere(c.u[0], c.u[1]);
+    const Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * p.n);
+    ++c.rays.hemisphere;
+    const auto h = rs.intersect(rs.spawn(p.x, p.n, d), d);
+    if (h.prim < 0) return RGB(0.0);
+    if (glm::dot(d, el[h.prim].normal) >= 0) return RGB(0.0);  // back side: one-sided surfaces
+    const double cs = glm::dot(d, p.n);
+    if (!(cs > 0)) return RGB(0.0);
+    const int leaf = k_.locateLeaf(h.prim, h.p);
+    return (el[leaf].L - el[leaf].Le) * (cs / mixture(cs, linkPdf(p, tb, leaf, c)));
+  }
+
+  RGB link(const GatherPoint& p, const LinkTable& tb, SampleContext& c) const {
+    double pj = 0;
+    const int j = chooseLink(tb, colour_, c, pj);
+    if (j < 0 || !(pj > 0)) return RGB(0.0);
+    const int source = tb.entries[j].source;
+    SolidAngleSampler local;
+    const SolidAngleSampler& sa = k_.solidAngleSampler(p.x, source, c, local);
+    if (!sa.valid()) return RGB(0.0);
+    const Vec3 d = sa.sample(c.u[0], c.u[1]);
+    const double cs = glm::dot(d, p.n);
+    if (!(cs > 0)) return RGB(0.0);
+    double dist;
+    const RGB L = k_.sampleTerm(p.x, source, d, dist, true);
+    if (!(dist > 0)) return RGB(0.0);
+    const RGB value = L * (cs / mixture(cs, pj / sa.solidAngle()));
+    return k_.shadowed(p.x, p.n, p.x + dist * d, k_.elements()[source].normal, value, c);
+  }
+
+  const GatherKernel& k_;
+  DirectLight direct_;
+  ColourMode colour_;
+  double a_;
+};
+
+std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {
+  return std::make_unique<LinkMis>(k, o);
+}
+} // namespace
+
+extern const EstimatorInfo kLinkMisEstimator = {
+    "mis", "Emitters + links/hemisphere (MIS)", "new",
+    "emitters as nee, then L~ - L~e by links (method B) and the cosine hemisphere, one-sample MIS with the "
+    "balance heuristic (--mis-hemisphere)",
+    false, true, make, nullptr, true};
+
+} // namespace rg
