@@ -23,7 +23,9 @@ start_server() {  # $1: display number. Returns 0 with the server up and reachab
   export XAUTHORITY="$tmp/auth"
   rm -f "$XAUTHORITY"
   xauth -q -f "$XAUTHORITY" add ":$n" . "$cookie" 2>/dev/null || return 1
-  Xvfb ":$n" -auth "$XAUTHORITY" -screen 0 1280x1024x24 -nolisten tcp >"$tmp/xvfb.log" 2>&1 &
+  # -noreset: by default the server resets when its last client disconnects, and a client that
+  # connects during the reset is refused; pvbatch opens and closes displays while it starts.
+  Xvfb ":$n" -noreset -auth "$XAUTHORITY" -screen 0 1280x1024x24 -nolisten tcp >"$tmp/xvfb.log" 2>&1 &
   xpid=$!
   local i
   for ((i = 0; i < 150; i++)); do          # up to 15 s for a client to get through

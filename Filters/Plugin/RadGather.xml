@@ -190,7 +190,7 @@
           <Entry value="3" text="Link importance sampling"/>
           <Entry value="4" text="Radiosity (flat)"/>
           <Entry value="5" text="Radiosity (Gouraud)"/>
-          <Entry value="6" text="Links + hemisphere (MIS)"/>
+          <Entry value="6" text="Emitters + links/hemisphere (MIS)"/>
         </EnumerationDomain>
         <Documentation>Monte Carlo estimator of the irradiance at each visible point.</Documentation>
       </IntVectorProperty>
