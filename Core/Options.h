@@ -76,6 +76,9 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
   v.number(OptionInfo{"mis-hemisphere", "MisHemisphere",
                       "mis: probability of the cosine-hemisphere strategy (else links, method B)", 0, 1, true},
            o.misHemisphere);
+  v.number(OptionInfo{"bounces", "Bounces",
+                      "nee: bounces before reading the radiosity solution (1: the final gather)", 1, 16},
+           o.bounces);
   v.choice(OptionInfo{"estimator", "Estimator", "final gather estimator (radgather estimators lists them)"},
            o.estimator, estimatorChoices());
   v.choice(OptionInfo{"method", "Method", "links estimator: A area, B solid angle, C cosine box, D analytic"},

@@ -14,20 +14,20 @@ DirectLight::DirectLight(const GatherKernel& k, int neeSumLimit) : k_(k) {
   if (int(emitters_.size()) > neeSumLimit) table_ = std::make_unique<AliasTable>(power);
 }
 
-RGB DirectLight::estimate(const GatherPoint& p, SampleContext& c) const {
+RGB DirectLight::estimate(const GatherPoint& p, SampleContext& c, const RGB& throughput) const {
   RGB direct(0.0);
   if (table_) {
     double pe = 0;
     int k = table_->sample(c.rng.uniform(), &pe);
-    if (k >= 0 && pe > 0) direct = light(p, emitters_[k], 1.0 / pe, c);
+    if (k >= 0 && pe > 0) direct = light(p, emitters_[k], 1.0 / pe, throughput, c);
   } else {
-    for (int e : emitters_) direct += light(p, e, 1.0, c);
+    for (int e : emitters_) direct += light(p, e, 1.0, throughput, c);
   }
   return direct;
 }
 
 // One solid-angle sample of emitter patch e's Le, weighted by w, with its shadow ray.
-RGB DirectLight::light(const GatherPoint& p, int e, double w, SampleContext& c) const {
+RGB DirectLight::light(const GatherPoint& p, int e, double w, const RGB& throughput, SampleContext& c) const {
   const Element& em = k_.elements()[e];
   SolidAngleSampler sa(p.x, em.poly);
   if (!sa.valid()) return RGB(0.0);
@@ -37,7 +37,7 @@ RGB DirectLight::light(const GatherPoint& p, int e, double w, SampleContext& c) 
   if (cs <= 0) return RGB(0.0);
   double t = planeDistance(p.x, d, em.poly, em.normal);
   if (!(t > 0)) return RGB(0.0);
-  return k_.shadowed(p.x, p.n, p.x + t * d, em.normal, em.Le * (w * sa.solidAngle() * cs), c);
+  return k_.shadowed(p.x, p.n, p.x + t * d, em.normal, em.Le * throughput * (w * sa.solidAngle() * cs), c);
 }
 
 } // namespace rg

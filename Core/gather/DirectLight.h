@@ -13,10 +13,11 @@ namespace rg {
 class DirectLight {
 public:
   DirectLight(const GatherKernel& k, int neeSumLimit);
-  RGB estimate(const GatherPoint& p, SampleContext& c) const;
+  /// The estimate times `throughput` (applied before the shadow rays, which may be deferred).
+  RGB estimate(const GatherPoint& p, SampleContext& c, const RGB& throughput = RGB(1.0)) const;
 
 private:
-  RGB light(const GatherPoint& p, int e, double w, SampleContext& c) const;
+  RGB light(const GatherPoint& p, int e, double w, const RGB& throughput, SampleContext& c) const;
   const GatherKernel& k_;
   std::vector<int> emitters_;          ///< patches with emission
   std::unique_ptr<AliasTable> table_;  ///< emitters by power, when there are many

@@ -49,6 +49,10 @@ struct GatherOptions {
   /// mis: the probability of the cosine-hemisphere strategy (else link importance, method B);
   /// the balance heuristic bounds every sample's weight by pi L~ / misHemisphere.
   double misHemisphere = 0.3;
+  /// nee: bounces of the gather before it reads the radiosity solution L~ (1: the paper's
+  /// final gather). Each further bounce estimates L - Le at the hit by nee again, so the
+  /// solution's error reaches the image multiplied by rho once more.
+  int bounces = 1;
   Camera camera;
   std::function<bool(double)> progress;  ///< fraction done; return false to abort
 };

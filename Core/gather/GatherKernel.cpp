@@ -177,6 +177,24 @@ RGB GatherKernel::cosineGather(const GatherPoint& p, SampleContext& c, bool minu
   return L * kPi;  // pdf cos/pi: the estimate of integral L cos dw is pi L
 }
 
+bool GatherKernel::traceCosine(const GatherPoint& p, double u1, double u2, SampleContext& c, GatherPoint& hit) const {
+  const auto& el = s_.elements();
+  const RayScene& rs = s_.rayScene();
+  Vec3 t, b;
+  makeFrame(p.n, t, b);
+  Vec3 l = sampleCosineHemisphere(u1, u2);
+  Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * p.n);
+  ++c.rays.hemisphere;
+  auto h = rs.intersect(rs.spawn(p.x, p.n, d), d);
+  if (h.prim < 0) return false;
+  const Element& hp = el[h.prim];
+  if (glm::dot(d, hp.normal) >= 0) return false;  // back side: one-sided surfaces
+  hit.x = h.p - glm::dot(h.p - hp.poly.v[0], hp.normal) * hp.normal;  // onto the plane
+  hit.leaf = locateLeaf(h.prim, hit.x);
+  hit.n = el[hit.leaf].normal;
+  return true;
+}
+
 const SolidAngleSampler& GatherKernel::solidAngleSampler(const Vec3& x, int source, SampleContext& c,
                                                          SolidAngleSampler& local) const {
   const Polygon& poly = s_.elements()[source].poly;

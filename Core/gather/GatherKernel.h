@@ -165,6 +165,9 @@ public:
   /// One cosine-weighted hemisphere sample at p from c.u: pi * L~ at the hit (minus its
   /// emission when minusEmission), 0 on a miss or a back face.
   RGB cosineGather(const GatherPoint& p, SampleContext& c, bool minusEmission) const;
+  /// The point seen from p in the cosine-distributed direction made from (u1, u2): false if the
+  /// ray leaves the scene or meets a back side. hit.x lies on the hit leaf's plane.
+  bool traceCosine(const GatherPoint& p, double u1, double u2, SampleContext& c, GatherPoint& hit) const;
 
   /// The solid-angle / cosine-box samplers of `source` as seen from x, from c.cache if any.
   const SolidAngleSampler& solidAngleSampler(const Vec3& x, int source, SampleContext& c,

@@ -241,6 +241,13 @@
           strategy rather than a link (method B). The balance heuristic bounds every weight by
           pi L / this value.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Bounces" label="Gather Bounces (NEE)" command="SetBounces"
+                         number_of_elements="1" default_values="1">
+        <IntRangeDomain name="range" min="1" max="8"/>
+        <Documentation>Next-event estimation: bounces before the gather reads the radiosity
+          solution. 1 is the final gather; each further bounce multiplies the solution's error
+          that reaches the image by the reflectance.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1" max="256"/>

@@ -159,6 +159,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.maxRejection = this->MaxRejection;
     go.neeSumLimit = this->NeeSumLimit;
     go.misHemisphere = this->MisHemisphere;
+    go.bounces = this->Bounces;
     if (this->Camera)
     {
       double v[3];
@@ -204,6 +205,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MaxRejection: " << this->MaxRejection << "\n"
      << indent << "NeeSumLimit: " << this->NeeSumLimit << "\n"
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
+     << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "Size: " << this->Width << " x " << this->Height << "\n"

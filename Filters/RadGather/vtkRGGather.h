@@ -146,6 +146,12 @@ public:
   ///@}
 
   ///@{
+  /// nee: bounces before the gather reads the radiosity solution (1: the final gather).
+  vtkSetClampMacro(Bounces, int, 1, 16);
+  vtkGetMacro(Bounces, int);
+  ///@}
+
+  ///@{
   /// Camera used when no vtkCamera is set and the input has no scene camera (or
   /// UseSceneCamera is off). FovY is the vertical field of view in degrees.
   vtkSetVector3Macro(Eye, double);
@@ -194,6 +200,7 @@ protected:
   int MaxRejection = 16;
   int NeeSumLimit = 8;
   double MisHemisphere = 0.3;
+  int Bounces = 1;
   // rg::Camera's defaults (no scene's in particular).
   double Eye[3] = { 0.0, 0.0, 0.0 };
   double Target[3] = { 0.0, 0.0, 1.0 };

@@ -172,6 +172,20 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   EXPECT_NEAR(mN, expect, 5 * seN);
   EXPECT_NEAR(mD, expect, 5 * seD);
   EXPECT_LT(varD, 0.1 * varN) << "variance 2.4 D " << varD << " vs 2.2 " << varN;
+  // nee with more bounces estimates L - Le at each hit by nee again: in the furnace it must
+  // still image to Le/(1-rho) (an error in the throughput, say rho^2 for rho, would give
+  // Le(1 + rho + rho^3 ...) and fail by far more than 5 standard errors).
+  for (int bounces : {2, 3}) {
+    GatherOptions o = opts("nee");
+    o.width = 24;
+    o.height = 16;
+    o.spp = 64;
+    o.bounces = bounces;
+    Gatherer g(s, o);
+    double m, se;
+    meanVar(g.render(), m, se);
+    EXPECT_NEAR(m, expect, 5 * se) << bounces << " bounces";
+  }
 }
 
 // Same seed, same image, whatever the thread count; another seed changes it.
