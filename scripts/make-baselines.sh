@@ -11,6 +11,7 @@ build="${1:-}"
 if [ -z "$build" ]; then
   if [ -d "$src/build-vtk" ]; then build="$src/build-vtk"; else build="$src/build"; fi
 fi
+build="$(cd "$build" && pwd)"  # absolute: the script changes directory below
 export PYTHONPATH="$build/lib/python3/site-packages${PYTHONPATH:+:$PYTHONPATH}"
 cd "$src/Testing/Python"
 /usr/bin/python3 - <<'PY'
@@ -18,7 +19,7 @@ import os
 import radgather
 import rgutil
 
-for name, kw in (("cornell_links_64.exr", dict(estimator="links")),):
+for name, kw in (("cornell_nee_64.exr", dict(estimator="nee")),):
     p = radgather.pipeline(rgutil.CORNELL, width=rgutil.SIZE, height=rgutil.SIZE, spp=rgutil.SPP,
                            seed=1, **kw)
     w = radgather.vtkRGEXRWriter()

@@ -27,8 +27,10 @@ struct EstimatorInfo;
 
 struct GatherOptions {
   /// A name of estimatorRegistry() (gather/Estimator.h): hemisphere, nee, formfactors, links,
-  /// flat, gouraud.
-  std::string estimator = "links";
+  /// flat, gouraud, mis. The default is nee: measured against Mitsuba at 256^2 (the study) it
+  /// has the lowest error at equal time on the Cornell box, the occluded room and the office;
+  /// the paper's links estimator has 2-3x its error there.
+  std::string estimator = "nee";
   Method method = Method::B;
   ColourMode colour = ColourMode::Balance;
   int width = 256, height = 256;
@@ -48,7 +50,7 @@ struct GatherOptions {
   int neeSumLimit = 8;
   /// mis: the probability of the cosine-hemisphere strategy (else link importance, method B);
   /// the balance heuristic bounds every sample's weight by pi L~ / misHemisphere.
-  double misHemisphere = 0.3;
+  double misHemisphere = 0.5;
   /// nee: bounces of the gather before it reads the radiosity solution L~ (1: the paper's
   /// final gather). Each further bounce estimates L - Le at the hit by nee again, so the
   /// solution's error reaches the image multiplied by rho once more.

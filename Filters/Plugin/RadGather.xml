@@ -182,7 +182,7 @@
         <Documentation>The links (Radiosity output 1, "Links").</Documentation>
       </InputProperty>
       <IntVectorProperty name="Estimator" label="Estimator" command="SetEstimator"
-                         number_of_elements="1" default_values="3">
+                         number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Hemisphere (cosine)"/>
           <Entry value="1" text="Next-event estimation"/>
@@ -235,7 +235,7 @@
           picks one by power per sample.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MisHemisphere" label="MIS Hemisphere Probability" command="SetMisHemisphere"
-                            number_of_elements="1" default_values="0.3">
+                            number_of_elements="1" default_values="0.5">
         <DoubleRangeDomain name="range" min="0.01" max="1"/>
         <Documentation>MIS estimator: the probability that a sample takes the cosine-hemisphere
           strategy rather than a link (method B). The balance heuristic bounds every weight by

@@ -39,9 +39,9 @@ public:
   enum EstimatorType
   {
     HEMISPHERE = 0,  ///< "hemisphere": cosine-weighted hemisphere sampling
-    NEXT_EVENT,      ///< "nee": emitters sampled explicitly + hemisphere
+    NEXT_EVENT,      ///< "nee": emitters sampled explicitly + hemisphere (default)
     FORM_FACTORS,    ///< "formfactors": sum over the links of L_j F(dA_x -> j)
-    LINKS,           ///< "links": link importance sampling, then Method (default)
+    LINKS,           ///< "links": link importance sampling, then Method (the paper)
     FLAT,            ///< "flat": the radiosity solution, constant per element
     GOURAUD,         ///< "gouraud": the radiosity solution, interpolated
     MIS              ///< "mis": links (method B) + cosine hemisphere, one-sample MIS
@@ -64,7 +64,7 @@ public:
   void SetLinksConnection(vtkAlgorithmOutput* a) { this->SetInputConnection(1, a); }
 
   ///@{
-  /// Estimator, one of EstimatorType; default LINKS. SetEstimatorName takes the registry's
+  /// Estimator, one of EstimatorType; default NEXT_EVENT. SetEstimatorName takes the registry's
   /// names (hemisphere, nee, formfactors, links, flat, gouraud, mis).
   vtkSetClampMacro(Estimator, int, HEMISPHERE, MIS);
   vtkGetMacro(Estimator, int);
@@ -140,7 +140,7 @@ public:
   ///@}
 
   ///@{
-  /// mis: probability of the cosine-hemisphere strategy (else links, method B); default 0.3.
+  /// mis: probability of the cosine-hemisphere strategy (else links, method B); default 0.5.
   vtkSetClampMacro(MisHemisphere, double, 1e-9, 1.0);
   vtkGetMacro(MisHemisphere, double);
   ///@}
@@ -187,7 +187,7 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Estimator = LINKS;
+  int Estimator = NEXT_EVENT;
   int Method = METHOD_B;
   int Colour = COLOUR_BALANCE;
   int Spp = 16;
@@ -199,7 +199,7 @@ protected:
   double OccludedWeight = 0.01;
   int MaxRejection = 16;
   int NeeSumLimit = 8;
-  double MisHemisphere = 0.3;
+  double MisHemisphere = 0.5;
   int Bounces = 1;
   // rg::Camera's defaults (no scene's in particular).
   double Eye[3] = { 0.0, 0.0, 0.0 };

@@ -520,3 +520,10 @@ TEST(GatherImages, EveryEstimatorAgreesOnTheBlockedBox) {
   mo.maxEdge = 0.25;
   expectImageMeansAgree(meshScene(occludedScene(), mo), opts("nee").camera, 128);
 }
+
+// And on the Cornell box (not occluded much, but its light hangs just below the ceiling).
+TEST(GatherImages, EveryEstimatorAgreesOnTheCornellBox) {
+  Scene sc = loadScene(RG_DATA_DIR "/cornell_box.obj");
+  ASSERT_TRUE(sc.camera.has_value());
+  expectImageMeansAgree(meshScene(sc), *sc.camera, 128);
+}

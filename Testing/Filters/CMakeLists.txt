@@ -57,7 +57,7 @@ endif()
 if(RG_PVBATCH)
   add_test(NAME ParaView.pvbatchPlugin
     COMMAND ${rg_with_x} 170 ${RG_PVBATCH} ${rg_pytests}/pv_plugin_pipeline.py
-            ${RADGATHER_PLUGIN_FILE} ${rg_data}/cornell_box.obj ${rg_baselines}/cornell_links_64.exr)
+            ${RADGATHER_PLUGIN_FILE} ${rg_data}/cornell_box.obj ${rg_baselines}/cornell_nee_64.exr)
   set_tests_properties(ParaView.pvbatchPlugin PROPERTIES ENVIRONMENT "${rg_pyenv}" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "pvbatch pipeline ok")
 endif()

@@ -1,6 +1,6 @@
 """pvbatch: load the RadGather plugin and run the whole pipeline on the Cornell box through
 ParaView's proxies (the names and labels of Filters/Plugin/RadGather.xml).
-    pvbatch pv_plugin_pipeline.py RadGather.so cornell_box.obj cornell_links_64.exr
+    pvbatch pv_plugin_pipeline.py RadGather.so cornell_box.obj cornell_nee_64.exr
 Checks: the solution's sizes, a 64 x 64 gather (gather seed 2) against the baseline with the
 statistical comparison of rgutil (the same test that a seed change must pass), a drop-down
 property, and a rendering of the radiosity-coloured elements saved as a screenshot."""
@@ -30,7 +30,7 @@ radiosity = ns["RadGatherRadiosity"](Input=mesher)
 assert abs(radiosity.RefinementEps - 2e-4) < 1e-18 and radiosity.ShadowRaysPerLink == 16
 gather = ns["RadGatherFinalGather"](Hierarchy=OutputPort(radiosity, 2), Links=OutputPort(radiosity, 1))
 gather.Width, gather.Height, gather.SamplesPerPixel, gather.Seed = rgutil.SIZE, rgutil.SIZE, rgutil.SPP, 2
-assert gather.Estimator == "Link importance sampling", gather.Estimator  # drop-down text
+assert gather.Estimator == "Next-event estimation", gather.Estimator  # drop-down text
 gather.UpdatePipeline()
 
 leaves = servermanager.Fetch(radiosity, idx=0)
@@ -46,10 +46,10 @@ print("comparison with the baseline:", result)
 assert result["passed"], result
 
 # The drop-down takes the estimator by its label; the same pipeline re-gathers with it.
-gather.Estimator = "Next-event estimation"
+gather.Estimator = "Link importance sampling"
 gather.UpdatePipeline()
-nee = rgutil.image_arrays(servermanager.Fetch(gather))
-assert nee["Samples"].min() == rgutil.SPP
+links = rgutil.image_arrays(servermanager.Fetch(gather))
+assert links["Samples"].min() == rgutil.SPP
 
 view = GetActiveViewOrCreate("RenderView")
 view.ViewSize = [200, 200]

@@ -406,7 +406,7 @@ def test_errors_leave_empty_output(tmp_path):
 
 def test_estimator_names():
     g = radgather.vtkRGGather()
-    assert g.GetEstimatorName() == "links" and g.GetEstimator() == g.LINKS
+    assert g.GetEstimatorName() == "nee" and g.GetEstimator() == g.NEXT_EVENT
     for i, name in enumerate(["hemisphere", "nee", "formfactors", "links", "flat", "gouraud"]):
         g.SetEstimatorName(name)
         assert g.GetEstimator() == i and g.GetEstimatorName() == name

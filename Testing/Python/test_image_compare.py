@@ -1,5 +1,5 @@
-"""Gathered images against the baseline Testing/Data/Baseline/cornell_links_64.exr (links
-estimator, method B, balance, 64 x 64, 16 spp, gather seed 1; made by
+"""Gathered images against the baseline Testing/Data/Baseline/cornell_nee_64.exr (the default
+estimator, nee, 64 x 64, 16 spp, gather seed 1; made by
 scripts/make-baselines.sh). The comparison (rgutil.compare, thresholds justified there) must
 let through what does not change the expectation (gather seed, thread count) and must fail
 each of: a wrong pdf, a missing colour channel, a moved light."""
@@ -10,7 +10,7 @@ import pytest
 
 import rgutil
 
-BASELINE = os.path.join(rgutil.BASELINES, "cornell_links_64.exr")
+BASELINE = os.path.join(rgutil.BASELINES, "cornell_nee_64.exr")
 
 
 @pytest.fixture(scope="module")

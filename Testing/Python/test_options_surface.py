@@ -183,4 +183,4 @@ def test_python_pipeline_forwards_every_option():
         radgather.pipeline("x.obj", no_such_option=1)
     # the defaults are the filters' (and the command line's)
     d = radgather.pipeline("x.obj")["gather"]
-    assert (d.GetWidth(), d.GetSpp(), d.GetEstimatorName()) == (256, 16, "links")
+    assert (d.GetWidth(), d.GetSpp(), d.GetEstimatorName()) == (256, 16, "nee")

@@ -38,14 +38,14 @@ def test_paraview_dropdown_matches_registry():
     reg = registry()
     prop, entries = xml_entries("Estimator")
     assert entries == [(i, e["label"]) for i, e in enumerate(reg)]
-    assert int(prop.get("default_values")) == [e["name"] for e in reg].index("links")
+    assert int(prop.get("default_values")) == [e["name"] for e in reg].index("nee")
 
 
 def test_vtk_filter_matches_registry():
     reg = registry()
     g = radgather.vtkRGGather()
-    assert g.GetEstimatorName() == "links"
-    assert g.GetEstimator() == [e["name"] for e in reg].index("links")
+    assert g.GetEstimatorName() == "nee"
+    assert g.GetEstimator() == [e["name"] for e in reg].index("nee")
     for i, e in enumerate(reg):
         g.SetEstimator(i)
         assert g.GetEstimatorName() == e["name"]
