@@ -42,6 +42,9 @@ GATHER = [
     # label, radgather render arguments, highest spp (full mode)
     ("hemisphere", ["--estimator", "hemisphere"], 256),
     ("nee", ["--estimator", "nee"], 1024),
+    ("nee K2", ["--estimator", "nee", "--bounces", "2"], 1024),
+    ("nee K3", ["--estimator", "nee", "--bounces", "3"], 256),
+    ("mis", ["--estimator", "mis"], 256),
     ("formfactors", ["--estimator", "formfactors"], 16),
     ("links A", ["--estimator", "links", "--method", "A"], 256),
     ("links B", ["--estimator", "links", "--method", "B"], 1024),
@@ -364,13 +367,15 @@ class Study:
                               r["nee_render_s_per_spp"], r["wall_flat_s"]))
         default = next((r for r in sweep if r["kind"] == "eps" and abs(r["value"] - 2e-4) < 1e-12), None)
         if default:
-            for label in ("links B", "links D"):
+            for label in ("links B", "links D", "mis", "nee K2", "nee K3"):
                 pts = curves.get(label, [])
                 if len(pts) < 2:
                     continue
                 floor, b = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])
                 per_spp = float(np.median([p["time_s"]["render"] / p["spp"] for p in pts]))
-                cands.append((label, [], max(floor, default["gather_bias_floor"]), b, per_spp, default["wall_flat_s"]))
+                # one-bounce gathers share the solution's floor; more bounces have their own, lower
+                f = floor if label.startswith("nee K") else max(floor, default["gather_bias_floor"])
+                cands.append((label, [], f, b, per_spp, default["wall_flat_s"]))
         out = []
         for x in targets:
             best = None
