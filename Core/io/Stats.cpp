@@ -31,10 +31,12 @@ std::string summaryText(const SolveReport& r) {
                 s.linksOccluded, s.linksZeroDropped);
   o << buf;
   std::snprintf(buf, sizeof buf,
-                "  solve     %d iterations over %d refine passes, last relative change %.2e (%s),"
-                " %llu shadow rays, %llu form factors\n",
-                s.iterations, s.refinePasses, s.lastRelChange,
-                s.converged ? "converged" : "NOT converged", (unsigned long long)s.shadowRays,
+                "  solve     %d iterations over %d refine passes, last relative change %.2e, error left"
+                " %.2e (%s)%s, %llu shadow rays, %llu form factors\n",
+                s.iterations, s.refinePasses, s.lastRelChange, s.errorEstimate,
+                s.converged ? "converged" : "NOT converged",
+                s.extrapolations ? (", " + std::to_string(s.extrapolations) + " extrapolations").c_str() : "",
+                (unsigned long long)s.shadowRays,
                 (unsigned long long)s.formFactors);
   o << buf;
   std::snprintf(buf, sizeof buf, "  power     emitted %.6g W, total radiant exitance %.6g W%s\n",
@@ -79,6 +81,8 @@ std::string statsJson(const SolveReport& r) {
                     {"refine_passes", s.refinePasses},
                     {"converged", s.converged},
                     {"last_relative_change", s.lastRelChange},
+                    {"error_estimate", s.errorEstimate},
+                    {"extrapolations", s.extrapolations},
                     {"shadow_rays", s.shadowRays},
                     {"form_factors", s.formFactors},
                     {"emitted_power_W", s.emittedPower},

@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <numeric>
 
 namespace rg {
@@ -83,6 +84,8 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
 RadiositySolver::~RadiositySolver() = default;
 
 bool RadiositySolver::report(double f, const char* phase) {
+  lastFraction_ = f;
+  lastPhase_ = phase;
   if (opt_.progress && !opt_.progress(std::clamp(f, 0.0, 1.0), phase)) return false;
   return true;
 }
@@ -142,11 +145,18 @@ void RadiositySolver::evaluateLink(Link& l) const {
 void RadiositySolver::evaluate(std::vector<Link>& links) {
   stats_.formFactors += links.size();
   const size_t grain = 256;
-  const size_t nchunks = (links.size() + grain - 1) / grain;
-  tbb::parallel_for(size_t(0), nchunks, [&](size_t c) {
-    size_t b = c * grain, e = std::min(links.size(), b + grain);
-    for (size_t i = b; i < e; ++i) evaluateLink(links[i]);
-  });
+  // In blocks, with the progress callback (and so an abort) between them, from this thread: a
+  // refinement pass can evaluate millions of links. Each link's result depends on it alone.
+  const size_t block = size_t(grain) * 256;
+  for (size_t b0 = 0; b0 < links.size(); b0 += block) {
+    const size_t b1 = std::min(links.size(), b0 + block);
+    const size_t nchunks = (b1 - b0 + grain - 1) / grain;
+    tbb::parallel_for(size_t(0), nchunks, [&](size_t c) {
+      size_t b = b0 + c * grain, e = std::min(b1, b + grain);
+      for (size_t i = b; i < e; ++i) evaluateLink(links[i]);
+    });
+    if (b1 < links.size() && !report(lastFraction_, lastPhase_)) throw Error("radiosity: aborted", ErrorKind::Aborted);
+  }
   for (const Link& l : links) stats_.shadowRays += l.rays;
 }
 
@@ -311,13 +321,55 @@ double RadiositySolver::sweep() {
   return rel;
 }
 
+// Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
+// coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
+// q -> rho_max in a closed scene. The last change alone says little when q is near 1 (with
+// rho = 0.999 a change of 1e-5 leaves an error of 1e-2), so:
+//  - the error left is estimated from the geometric tail, change / (1 - q), with q measured from
+//    the last two changes; the solve stops when that estimate is below the tolerance;
+//  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
+//    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
+//    a uniform furnace), and the sweeps go on from there.
 void RadiositySolver::solveSystem() {
   sol_.buildIndex();
+  auto& el = sol_.elements_;
+  std::vector<RGB> before(el.size());
+  double lastRel = -1, lastQ = -1;
   for (int it = 0; it < opt_.maxIterations; ++it) {
-    double rel = sweep();
+    for (size_t i = 0; i < el.size(); ++i) before[i] = el[i].L;
+    sweep();
+    // The change of the leaves' radiance, area-weighted L1 over channels, relative to the same
+    // norm of L: unlike the change of total power it sees modes that move power from one
+    // place to another (a uniform extrapolation step can create those).
+    double dl = 0, norm = 0;
+    for (size_t i = 0; i < el.size(); ++i) {
+      if (!el[i].isLeaf()) continue;
+      const RGB d = el[i].L - before[i];
+      dl += el[i].area * (std::abs(d.r) + std::abs(d.g) + std::abs(d.b));
+      norm += el[i].area * (std::abs(el[i].L.r) + std::abs(el[i].L.g) + std::abs(el[i].L.b));
+    }
+    const double rel = norm > 0 ? dl / norm : 0.0;
     stats_.iterations++;
     stats_.lastRelChange = rel;
-    if (rel < opt_.tolerance) { stats_.converged = true; return; }
+    if (!report(lastFraction_, lastPhase_)) throw Error("radiosity: aborted", ErrorKind::Aborted);
+    const double q = lastRel > 0 ? rel / lastRel : 0.0;
+    lastRel = rel;
+    // q is known from the second sweep of a sequence on: one change alone (the first sweep, or
+    // the first after an extrapolation, whose change is (1 - q) times its overshoot) says nothing.
+    stats_.errorEstimate = q > 0 && q < 1 ? rel / (1 - q) : std::numeric_limits<double>::infinity();
+    // (1e-15: the change is at the rounding of the power sum, where q says nothing.)
+    if (stats_.errorEstimate < opt_.tolerance || rel <= 1e-15) { stats_.converged = true; return; }
+    if (q > 0.7 && q < 1 && lastQ > 0 && std::abs(q - lastQ) < 0.1 * (1 - q)) {
+      const double f = q / (1 - q);
+      for (size_t i = 0; i < el.size(); ++i) el[i].L += (el[i].L - before[i]) * f;
+      double P = 0;
+      for (int p = 0; p < stats_.patches; ++p) P += kPi * el[p].L.sum() * el[p].area;
+      stats_.totalPower = P;
+      stats_.extrapolations++;
+      lastRel = lastQ = -1;  // the changes start a new sequence
+      continue;
+    }
+    lastQ = q;
   }
   stats_.converged = false;
 }

@@ -33,7 +33,9 @@ struct RadiosityOptions {
   double minAreaRel = 1e-5;
   int visRays = 16;        ///< shadow rays per link: a k x k stratified pattern (k = sqrt)
   int quadOrder = 3;       ///< Gauss points per dimension on the receiver, for F
-  double tolerance = 1e-5; ///< stop when the relative change of total power is below this
+  /// Stop when the estimated relative error of the total power left is below this (the last
+  /// relative change over 1 - q, q the measured decay per sweep).
+  double tolerance = 1e-5;
   int maxIterations = 200; ///< gather + push-pull sweeps per solve
   int maxRefinePasses = 10;
   uint64_t seed = 1;
@@ -52,6 +54,10 @@ struct RadiosityStats {
   double emittedPower = 0;     ///< sum over patches of pi*Le*A (sum of channels) [W]
   double totalPower = 0;       ///< sum over leaves of pi*L*A (sum of channels)
   double lastRelChange = 0;
+  /// The relative error of the total power left after the last sweep, estimated from the
+  /// geometric decay of the changes: change / (1 - q).
+  double errorEstimate = 0;
+  int extrapolations = 0;  ///< Aitken steps of the slowest mode (reflectance near 1)
   bool converged = false;
   bool hasEmitter = false;
   double timeInitialLinks = 0, timeRefine = 0, timeSolve = 0, timeTotal = 0;
@@ -90,6 +96,8 @@ private:
   RGB pushPull(int e, const RGB& down);
   void solveSystem();
   bool report(double f, const char* phase);
+  double lastFraction_ = 0;          ///< the last report's, repeated between blocks of work
+  const char* lastPhase_ = "radiosity";
 
   const PatchMesh& mesh_;
   RadiosityOptions opt_;

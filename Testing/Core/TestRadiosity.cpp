@@ -346,3 +346,64 @@ TEST(Radiosity, SliversAndTinyPatchesStayFinite) {
     ASSERT_LE(l.F, 1.0);
   }
 }
+
+// Reflectance near 1 (issue: a rho = 0.999 cube did not finish). The sweeps' changes shrink by
+// q ~ rho per sweep, so a plain Jacobi solve needs ln(tol)/ln(rho) ~ 14,000 sweeps at rho =
+// 0.999, and its last change (1e-5) would leave 1% of error. The solver estimates the error left
+// from the decay (change / (1 - q)) and extrapolates the slowest mode (Aitken). In the furnace
+// it must reach the exact solution of its discrete system (solved here directly, by Gaussian
+// elimination) within the tolerance, in few sweeps. That solution is not quite E/(1-rho): the
+// quadrature's closure error dC (sum of F over a patch's links minus 1, ~1e-6) moves it by
+// rho dC / (1 - rho), which is 1% at rho = 0.999 with dC = 1e-5: ill-conditioning of the
+// problem, not an error of the solver, and reported here.
+TEST(RadiosityStability, HighReflectanceFurnaceConverges) {
+  for (double rho : {0.9, 0.99, 0.999}) {
+    const double E = 1.0, exact = E / (1 - rho);
+    MeshOptions mo;
+    mo.maxEdge = 0.5;
+    PatchMesh mesh = meshScene(uniformBox(rho, E), mo);
+    RadiosityOptions o = patchLevelOptions();
+    o.tolerance = 1e-6;
+    o.maxIterations = 200;
+    RadiositySolver s(mesh, o);
+    s.solve();
+    const auto& st = s.stats();
+    if (getenv("RG_VERBOSE"))
+      printf("rho %.3f: %d sweeps, %d extrapolations, error estimate %.2e, L %.9g (exact %.9g)\n", rho,
+             st.iterations, st.extrapolations, st.errorEstimate, s.elements()[0].L.r, exact);
+    ASSERT_TRUE(st.converged) << rho;
+    EXPECT_LT(st.iterations, 60) << rho;
+    EXPECT_LT(st.errorEstimate, o.tolerance);
+    // The discrete system L_i - rho sum_l T_l L_source(l) = E over the patches (patch-level links).
+    const int n = st.patches;
+    ASSERT_EQ(st.elements, n);
+    std::vector<std::vector<double>> A(n, std::vector<double>(n + 1, 0.0));
+    double maxClosureError = 0;
+    for (int i = 0; i < n; ++i) {
+      A[i][i] = 1;
+      A[i][n] = E;
+      auto [b, end] = s.linksOf(i);
+      for (auto* l = b; l != end; ++l) A[i][l->source] -= rho * l->transport();
+      maxClosureError = std::max(maxClosureError, std::abs(closure(s, i) - 1));
+    }
+    for (int c = 0; c < n; ++c)  // Gaussian elimination (diagonally dominant: no pivoting needed)
+      for (int r = 0; r < n; ++r)
+        if (r != c) {
+          const double f = A[r][c] / A[c][c];
+          for (int k = c; k <= n; ++k) A[r][k] -= f * A[c][k];
+        }
+    double worst = 0, worstAnalytic = 0;
+    for (int i = 0; i < n; ++i) {
+      const double direct = A[i][n] / A[i][i];
+      worst = std::max(worst, std::abs(s.elements()[i].L.r - direct) / direct);
+      worstAnalytic = std::max(worstAnalytic, std::abs(s.elements()[i].L.r - exact) / exact);
+    }
+    if (getenv("RG_VERBOSE"))
+      printf("    vs the direct solve %.2e, vs E/(1-rho) %.2e (closure error %.1e)\n", worst, worstAnalytic,
+             maxClosureError);
+    // the estimate is for the total power; allow 10x for the element-wise worst case
+    EXPECT_LT(worst, 10 * o.tolerance) << rho;
+    // and the analytic value within the closure error's amplification (with 2x margin)
+    EXPECT_LT(worstAnalytic, 2 * rho * maxClosureError / (1 - rho) + 10 * o.tolerance) << rho;
+  }
+}
