@@ -297,6 +297,8 @@ class Study:
             # wall time ~ t0 + c * spp (least squares, for extrapolation)
             A = np.stack([np.ones(len(spps)), np.asarray(spps, float)], axis=1)
             (t0, c), *_ = np.linalg.lstsq(A, np.asarray(times), rcond=None)
+            if not c > 0:  # noisy short runs (quick mode) can fit a falling time: use the largest run's rate
+                c = max(times[-1], 1e-9) / max(spps[-1], 1)
             row = {"floor": floor, "noise_coeff": b, "time_fixed_s": float(t0), "time_per_spp_s": float(c)}
             for x in targets:
                 t = metrics.time_to_reach(times, errs, x)
