@@ -160,36 +160,34 @@ RGB GatherKernel::shadowed(const Vec3& x, const Vec3& nx, const Vec3& y, const V
   return RGB(0.0);
 }
 
-RGB GatherKernel::cosineGather(const GatherPoint& p, SampleContext& c, bool minusEmission) const {
-  const auto& el = s_.elements();
+bool GatherKernel::castCosine(const GatherPoint& p, double u1, double u2, SampleContext& c, CosineHit& h) const {
   const RayScene& rs = s_.rayScene();
   Vec3 t, b;
   makeFrame(p.n, t, b);
-  Vec3 l = sampleCosineHemisphere(c.u[0], c.u[1]);
-  Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * p.n);
+  Vec3 l = sampleCosineHemisphere(u1, u2);
+  h.d = glm::normalize(l.x * t + l.y * b + l.z * p.n);
   ++c.rays.hemisphere;
-  auto h = rs.intersect(rs.spawn(p.x, p.n, d), d);
-  if (h.prim < 0) return RGB(0.0);
-  const Element& hp = el[h.prim];
-  if (glm::dot(d, hp.normal) >= 0) return RGB(0.0);  // back side: one-sided surfaces
-  const Element& q = el[locateLeaf(h.prim, h.p)];
+  auto hit = rs.intersect(rs.spawn(p.x, p.n, h.d), h.d);
+  h.prim = hit.prim;
+  h.y = hit.p;
+  if (h.prim < 0) return false;
+  return glm::dot(h.d, s_.elements()[h.prim].normal) < 0;  // back side: one-sided surfaces
+}
+
+RGB GatherKernel::cosineGather(const GatherPoint& p, SampleContext& c, bool minusEmission) const {
+  CosineHit h;
+  if (!castCosine(p, c.u[0], c.u[1], c, h)) return RGB(0.0);
+  const Element& q = s_.elements()[locateLeaf(h.prim, h.y)];
   RGB L = minusEmission ? q.L - q.Le : q.L;
   return L * kPi;  // pdf cos/pi: the estimate of integral L cos dw is pi L
 }
 
 bool GatherKernel::traceCosine(const GatherPoint& p, double u1, double u2, SampleContext& c, GatherPoint& hit) const {
   const auto& el = s_.elements();
-  const RayScene& rs = s_.rayScene();
-  Vec3 t, b;
-  makeFrame(p.n, t, b);
-  Vec3 l = sampleCosineHemisphere(u1, u2);
-  Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * p.n);
-  ++c.rays.hemisphere;
-  auto h = rs.intersect(rs.spawn(p.x, p.n, d), d);
-  if (h.prim < 0) return false;
+  CosineHit h;
+  if (!castCosine(p, u1, u2, c, h)) return false;
   const Element& hp = el[h.prim];
-  if (glm::dot(d, hp.normal) >= 0) return false;  // back side: one-sided surfaces
-  hit.x = h.p - glm::dot(h.p - hp.poly.v[0], hp.normal) * hp.normal;  // onto the plane
+  hit.x = h.y - glm::dot(h.y - hp.poly.v[0], hp.normal) * hp.normal;  // onto the plane
   hit.leaf = locateLeaf(h.prim, hit.x);
   hit.n = el[hit.leaf].normal;
   return true;

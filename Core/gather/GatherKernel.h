@@ -168,6 +168,14 @@ public:
   /// The point seen from p in the cosine-distributed direction made from (u1, u2): false if the
   /// ray leaves the scene or meets a back side. hit.x lies on the hit leaf's plane.
   bool traceCosine(const GatherPoint& p, double u1, double u2, SampleContext& c, GatherPoint& hit) const;
+  /// The ray of cosineGather and traceCosine: the cosine-distributed direction d made from
+  /// (u1, u2), and the front side it meets (prim, at point y as Embree returns it). False if the
+  /// ray leaves the scene or meets a back side.
+  struct CosineHit {
+    Vec3 d, y;
+    int prim = -1;
+  };
+  bool castCosine(const GatherPoint& p, double u1, double u2, SampleContext& c, CosineHit& h) const;
 
   /// The solid-angle / cosine-box samplers of `source` as seen from x, from c.cache if any.
   const SolidAngleSampler& solidAngleSampler(const Vec3& x, int source, SampleContext& c,

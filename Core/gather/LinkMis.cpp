@@ -21,7 +21,6 @@
 #include "gather/Estimator.h"
 #include "gather/Gather.h"
 #include "gather/LinkMethods.h"
-#include "geometry/RayScene.h"
 #include "radiosity/Radiosity.h"
 
 namespace rg {
@@ -58,18 +57,11 @@ private:
 
   RGB hemisphere(const GatherPoint& p, const LinkTable& tb, SampleContext& c) const {
     const auto& el = k_.elements();
-    const RayScene& rs = k_.rayScene();
-    Vec3 t, b;
-    makeFrame(p.n, t, b);
-    const Vec3 l = sampleCosineHemisphere(c.u[0], c.u[1]);
-    const Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * p.n);
-    ++c.rays.hemisphere;
-    const auto h = rs.intersect(rs.spawn(p.x, p.n, d), d);
-    if (h.prim < 0) return RGB(0.0);
-    if (glm::dot(d, el[h.prim].normal) >= 0) return RGB(0.0);  // back side: one-sided surfaces
-    const double cs = glm::dot(d, p.n);
+    GatherKernel::CosineHit h;
+    if (!k_.castCosine(p, c.u[0], c.u[1], c, h)) return RGB(0.0);
+    const double cs = glm::dot(h.d, p.n);
     if (!(cs > 0)) return RGB(0.0);
-    const int leaf = k_.locateLeaf(h.prim, h.p);
+    const int leaf = k_.locateLeaf(h.prim, h.y);
     return (el[leaf].L - el[leaf].Le) * (cs / mixture(cs, linkPdf(p, tb, leaf, c)));
   }
 

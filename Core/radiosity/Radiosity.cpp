@@ -303,7 +303,13 @@ RGB RadiositySolver::pushPull(int e, const RGB& down) {
   return sum;
 }
 
-double RadiositySolver::sweep() {
+double RadiositySolver::patchPower() const {
+  double P = 0;
+  for (int p = 0; p < stats_.patches; ++p) P += kPi * sol_.elements_[p].L.sum() * sol_.elements_[p].area;
+  return P;
+}
+
+void RadiositySolver::sweep() {
   const int ne = static_cast<int>(sol_.elements_.size());
   tbb::parallel_for(0, ne, [&](int e) {
     RGB g(0.0);
@@ -314,11 +320,7 @@ double RadiositySolver::sweep() {
     sol_.elements_[e].Lin = g;
   });
   tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0)); });
-  double P = 0;
-  for (int p = 0; p < stats_.patches; ++p) P += kPi * sol_.elements_[p].L.sum() * sol_.elements_[p].area;
-  double rel = P > 0 ? std::abs(P - stats_.totalPower) / P : 0.0;
-  stats_.totalPower = P;
-  return rel;
+  stats_.totalPower = patchPower();
 }
 
 // Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
@@ -362,9 +364,7 @@ void RadiositySolver::solveSystem() {
     if (q > 0.7 && q < 1 && lastQ > 0 && std::abs(q - lastQ) < 0.1 * (1 - q)) {
       const double f = q / (1 - q);
       for (size_t i = 0; i < el.size(); ++i) el[i].L += (el[i].L - before[i]) * f;
-      double P = 0;
-      for (int p = 0; p < stats_.patches; ++p) P += kPi * el[p].L.sum() * el[p].area;
-      stats_.totalPower = P;
+      stats_.totalPower = patchPower();
       stats_.extrapolations++;
       lastRel = lastQ = -1;  // the changes start a new sequence
       continue;

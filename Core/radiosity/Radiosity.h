@@ -85,7 +85,8 @@ public:
   int patchSourceFace(int patch) const { return mesh_.patches[patch].sourceFace; }
 
   /// One gather + push-pull sweep over the current links (exposed for tests).
-  double sweep();
+  void sweep();              ///< one Jacobi gather + push-pull; updates stats_.totalPower
+  double patchPower() const;  ///< sum over patches of pi L A (channels summed)
 
 private:
   void buildInitialLinks();
