@@ -202,108 +202,155 @@ void loadMtllib(const std::string& objFile, int line, std::string_view name, Obj
   parseMtl(resolved, text, pre.mtl);
 }
 
-void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre) {
-  std::vector<std::string_view> toks;
-  int currentMtl = -1;
+/// One OBJ statement: its file and line, its keyword (toks[0]) and its n arguments.
+struct ObjStatement {
+  const std::string& file;
+  int line;
+  const std::vector<std::string_view>& toks;
+  std::string_view kw() const { return toks[0]; }
+  size_t args() const { return toks.size() - 1; }
+  [[noreturn]] void fail(const std::string& message) const { detail::fail(file, line, message); }
+};
 
-  forEachLine(text, [&](int line, std::string_view raw) {
-    const size_t s = raw.find_first_not_of(" \t\r\v\f");
-    if (s == std::string_view::npos) return;  // blank line
-    if (raw[s] == '#') {                      // comment, possibly a RadGather directive
-      tokenize(raw.substr(s + 1), toks);
-      if (toks.empty()) return;
-      if (toks[0] == "radgather-camera") {
-        if (pre.camera) fail(file, line, "second radgather-camera line (the camera is already set)");
-        pre.camera = parseCamera(file, line, toks);
-      } else if (toks[0].substr(0, 10) == "radgather-") {
-        fail(file, line, "unknown RadGather directive " + squote(toks[0]) +
-                             " (the only one is 'radgather-camera')");
-      }
-      return;
-    }
-    tokenize(raw, toks);
-    if (toks.empty()) return;
-    const std::string_view kw = toks[0];
-    const size_t n = toks.size() - 1;  // arguments
+std::string valueCount(size_t n) { return std::to_string(n) + (n == 1 ? " value" : " values"); }
 
-    auto numbers = [&](size_t lo, size_t hi, const char* what, const char* expect) {
-      if (n < lo || n > hi)
-        fail(file, line, std::string(kw) + " needs " + expect + ", got " + std::to_string(n) +
-                             (n == 1 ? " value" : " values"));
-      for (size_t i = 1; i <= n; ++i) number(file, line, toks[i], what);
-    };
+/// A comment: "# radgather-camera ..." sets the camera, another "# radgather-..." is an error,
+/// any other comment is ignored.
+void cameraComment(const std::string& file, int line, std::string_view comment,
+                   std::vector<std::string_view>& toks, ObjPre& pre) {
+  tokenize(comment, toks);
+  if (toks.empty()) return;
+  if (toks[0] == "radgather-camera") {
+    if (pre.camera) fail(file, line, "second radgather-camera line (the camera is already set)");
+    pre.camera = parseCamera(file, line, toks);
+  } else if (toks[0].substr(0, 10) == "radgather-") {
+    fail(file, line, "unknown RadGather directive " + squote(toks[0]) +
+                         " (the only one is 'radgather-camera')");
+  }
+}
 
-    if (kw == "v") {
-      if (n != 3 && n != 6)
-        fail(file, line, "v needs 3 coordinates (optionally followed by 3 colour values), got " +
-                             std::to_string(n) + (n == 1 ? " value" : " values"));
-      Vec3 p;
-      for (int i = 0; i < 3; ++i) {
-        p[i] = number(file, line, toks[1 + i], "coordinate");
-        if (!(std::fabs(p[i]) <= kMaxCoordinate))
-          fail(file, line, "coordinate " + squote(toks[1 + i]) + " is too large: |x| must be at most 1e60 "
-                           "(areas and squared distances of larger scenes overflow double precision)");
-      }
-      for (size_t i = 4; i <= n; ++i) number(file, line, toks[i], "colour value");
-      if (pre.counts[0] == INT_MAX) fail(file, line, "too many vertices");
-      pre.vertices.push_back(p);
-      ++pre.counts[0];
-      // Colours are checked and not used by RadGather.
-    } else if (kw == "vn") {
-      numbers(3, 3, "normal component", "3 numbers");
-      ++pre.counts[2];
-    } else if (kw == "vt") {
-      numbers(1, 3, "texture coordinate", "1 to 3 numbers");
-      ++pre.counts[1];
-    } else if (kw == "vp") {
-      numbers(1, 3, "parameter value", "1 to 3 numbers");  // not used, not passed on
-    } else if (kw == "f") {
-      if (n < 3)
-        fail(file, line, "face needs at least 3 vertices, got " + std::to_string(n));
-      if (n > size_t(INT_MAX) - pre.indices.size()) fail(file, line, "too many face vertices");
-      PreFace f;
-      f.line = line;
-      f.first = pre.indices.size();
-      f.count = static_cast<int>(n);
-      f.usemtl = currentMtl;
-      for (size_t i = 1; i <= n; ++i) pre.indices.push_back(parseVertexRef(file, line, toks[i], pre));
-      pre.faces.push_back(f);
-    } else if (kw == "l" || kw == "p") {
-      // Lines and points carry no area: checked, not passed on.
-      if (n < (kw == "l" ? 2u : 1u))
-        fail(file, line, kw == "l" ? "l needs at least 2 vertices" : "p needs at least 1 vertex");
-      for (size_t i = 1; i <= n; ++i) parseVertexRef(file, line, toks[i], pre);
-    } else if (kw == "o" || kw == "g") {
-      // object and group names: accepted, not used
-    } else if (kw == "s") {
-      if (n != 1) fail(file, line, "s needs 1 value (a smoothing group number or 'off')");
-    } else if (kw == "usemtl") {
-      if (n != 1)
-        fail(file, line, n == 0 ? "usemtl without a material name"
-                                : "material names must not contain whitespace");
-      currentMtl = static_cast<int>(pre.usemtls.size());
-      pre.usemtls.push_back({std::string(toks[1]), line});
-    } else if (kw == "mtllib") {
-      if (n == 0) fail(file, line, "mtllib without a file name");
-      for (size_t i = 1; i <= n; ++i) loadMtllib(file, line, toks[i], pre);
-    } else {
-      fail(file, line, "unknown keyword " + squote(kw));
-    }
-  });
+/// "v x y z [r g b]": a vertex (colours are checked and not used by RadGather).
+void vertexStatement(const ObjStatement& st, ObjPre& pre) {
+  const size_t n = st.args();
+  if (n != 3 && n != 6)
+    st.fail("v needs 3 coordinates (optionally followed by 3 colour values), got " + valueCount(n));
+  Vec3 p;
+  for (int i = 0; i < 3; ++i) {
+    p[i] = number(st.file, st.line, st.toks[1 + i], "coordinate");
+    if (!(std::fabs(p[i]) <= kMaxCoordinate))
+      st.fail("coordinate " + squote(st.toks[1 + i]) + " is too large: |x| must be at most 1e60 "
+              "(areas and squared distances of larger scenes overflow double precision)");
+  }
+  for (size_t i = 4; i <= n; ++i) number(st.file, st.line, st.toks[i], "colour value");
+  if (pre.counts[0] == INT_MAX) st.fail("too many vertices");
+  pre.vertices.push_back(p);
+  ++pre.counts[0];
+}
 
+/// "vn", "vt", "vp": lo to hi numbers, checked and not passed on.
+void numbersStatement(const ObjStatement& st, size_t lo, size_t hi, const char* what, const char* expect) {
+  const size_t n = st.args();
+  if (n < lo || n > hi) st.fail(std::string(st.kw()) + " needs " + expect + ", got " + valueCount(n));
+  for (size_t i = 1; i <= n; ++i) number(st.file, st.line, st.toks[i], what);
+}
+
+/// "f v1 v2 v3 ...": a face with the current usemtl.
+void faceStatement(const ObjStatement& st, int currentMtl, ObjPre& pre) {
+  const size_t n = st.args();
+  if (n < 3) st.fail("face needs at least 3 vertices, got " + std::to_string(n));
+  if (n > size_t(INT_MAX) - pre.indices.size()) st.fail("too many face vertices");
+  PreFace f;
+  f.line = st.line;
+  f.first = pre.indices.size();
+  f.count = static_cast<int>(n);
+  f.usemtl = currentMtl;
+  for (size_t i = 1; i <= n; ++i) pre.indices.push_back(parseVertexRef(st.file, st.line, st.toks[i], pre));
+  pre.faces.push_back(f);
+}
+
+/// "l" and "p": lines and points carry no area; checked, not passed on.
+void lineOrPointStatement(const ObjStatement& st, ObjPre& pre) {
+  const bool isLine = st.kw() == "l";
+  if (st.args() < (isLine ? 2u : 1u))
+    st.fail(isLine ? "l needs at least 2 vertices" : "p needs at least 1 vertex");
+  for (size_t i = 1; i <= st.args(); ++i) parseVertexRef(st.file, st.line, st.toks[i], pre);
+}
+
+/// "usemtl name": the material of the faces that follow (resolved at the end of the file).
+void usemtlStatement(const ObjStatement& st, int& currentMtl, ObjPre& pre) {
+  const size_t n = st.args();
+  if (n != 1)
+    st.fail(n == 0 ? "usemtl without a material name" : "material names must not contain whitespace");
+  currentMtl = static_cast<int>(pre.usemtls.size());
+  pre.usemtls.push_back({std::string(st.toks[1]), st.line});
+}
+
+/// "mtllib file ...": loads and checks each material library.
+void mtllibStatement(const ObjStatement& st, ObjPre& pre) {
+  if (st.args() == 0) st.fail("mtllib without a file name");
+  for (size_t i = 1; i <= st.args(); ++i) loadMtllib(st.file, st.line, st.toks[i], pre);
+}
+
+/// One statement (not a comment), by keyword; an unknown keyword is an error.
+void objStatement(const ObjStatement& st, int& currentMtl, ObjPre& pre) {
+  const std::string_view kw = st.kw();
+  if (kw == "v") {
+    vertexStatement(st, pre);
+  } else if (kw == "vn") {
+    numbersStatement(st, 3, 3, "normal component", "3 numbers");
+    ++pre.counts[2];
+  } else if (kw == "vt") {
+    numbersStatement(st, 1, 3, "texture coordinate", "1 to 3 numbers");
+    ++pre.counts[1];
+  } else if (kw == "vp") {
+    numbersStatement(st, 1, 3, "parameter value", "1 to 3 numbers");  // not used, not passed on
+  } else if (kw == "f") {
+    faceStatement(st, currentMtl, pre);
+  } else if (kw == "l" || kw == "p") {
+    lineOrPointStatement(st, pre);
+  } else if (kw == "o" || kw == "g") {
+    // object and group names: accepted, not used
+  } else if (kw == "s") {
+    if (st.args() != 1) st.fail("s needs 1 value (a smoothing group number or 'off')");
+  } else if (kw == "usemtl") {
+    usemtlStatement(st, currentMtl, pre);
+  } else if (kw == "mtllib") {
+    mtllibStatement(st, pre);
+  } else {
+    st.fail("unknown keyword " + squote(kw));
+  }
+}
+
+/// Forward references, once the whole file has defined its vertices, coordinates and normals.
+void checkForwardRefs(const std::string& file, const ObjPre& pre) {
   for (const ForwardRef& r : pre.forward)
     if (r.index > pre.counts[r.kind])
       fail(file, r.line, "vertex reference " + squote(r.token) + ": " + kindName(r.kind) + " index " +
                              std::to_string(r.index) + " is out of range (" +
                              std::to_string(pre.counts[r.kind]) + " defined in the file)");
+}
 
-  // usemtl may precede the mtllib that defines the material: resolved at the end.
+/// usemtl may precede the mtllib that defines the material: resolved at the end.
+void checkUsemtls(const std::string& file, const ObjPre& pre) {
   for (const UseMtl& u : pre.usemtls)
     if (pre.mtl.byName.find(u.name) == pre.mtl.byName.end())
       fail(file, u.line, "unknown material " + squote(u.name) + " (not defined in " +
                              (pre.mtlFiles.empty() ? std::string("any material library: the file has no mtllib")
                                                    : "any material library") + ")");
+}
 
+void preValidateObj(const std::string& file, std::string_view text, ObjPre& pre) {
+  std::vector<std::string_view> toks;
+  int currentMtl = -1;
+  forEachLine(text, [&](int line, std::string_view raw) {
+    const size_t s = raw.find_first_not_of(" \t\r\v\f");
+    if (s == std::string_view::npos) return;  // blank line
+    if (raw[s] == '#') return cameraComment(file, line, raw.substr(s + 1), toks, pre);
+    tokenize(raw, toks);
+    if (!toks.empty()) objStatement(ObjStatement{file, line, toks}, currentMtl, pre);
+  });
+  checkForwardRefs(file, pre);
+  checkUsemtls(file, pre);
   if (pre.faces.empty()) throw Error(file + ": empty scene: no faces");
 }
 
