@@ -1,5 +1,6 @@
 #include "io/SolutionFile.h"
 #include "Error.h"
+#include "io/SolutionSchema.h"
 #include "io/VtkXml.h"
 
 #include <array>
@@ -38,9 +39,9 @@ void writeHierarchy(const std::string& path, const RadiositySolution& s, const s
   if (cam) {
     o.f << "    <FieldData>\n";
     const Vec3* v[3] = {&cam->eye, &cam->target, &cam->up};
-    const char* names[3] = {"CameraEye", "CameraTarget", "CameraUp"};
+    const char* names[3] = {schema::kCameraEye, schema::kCameraTarget, schema::kCameraUp};
     for (int k = 0; k < 3; ++k) array(o.f, "Float64", names[k], 3, 1, [&](size_t, int c) { return (*v[k])[c]; });
-    array(o.f, "Float64", "CameraFovY", 1, 1, [&](size_t, int) { return cam->fovyDeg; });
+    array(o.f, "Float64", schema::kCameraFovY, 1, 1, [&](size_t, int) { return cam->fovyDeg; });
     o.f << "    </FieldData>\n";
   }
   o.f << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << el.size() << "\">\n"
@@ -56,21 +57,22 @@ void writeHierarchy(const std::string& path, const RadiositySolution& s, const s
   int64_t acc = 0;
   for (const auto& e : el) offs.push_back(acc += e.poly.n);
   array(o.f, "Int64", "offsets", 1, offs.size(), [&](size_t i, int) { return double(offs[i]); });
-  o.f << "      </Polys>\n      <CellData Scalars=\"Radiosity\" Normals=\"Normals\">\n";
+  o.f << "      </Polys>\n      <CellData Scalars=\"" << schema::kRadiosity << "\" Normals=\"" << schema::kNormals
+      << "\">\n";
   const size_t n = el.size();
-  array(o.f, "Int32", "ElementId", 1, n, [&](size_t i, int) { return double(i); });
-  array(o.f, "Int32", "Parent", 1, n, [&](size_t i, int) { return el[i].parent; });
-  array(o.f, "Int32", "FirstChild", 1, n, [&](size_t i, int) { return el[i].firstChild; });
-  array(o.f, "Int32", "Level", 1, n, [&](size_t i, int) { return el[i].level; });
-  array(o.f, "Int32", "PatchId", 1, n, [&](size_t i, int) { return el[i].patch; });
-  array(o.f, "Int32", "SourceFace", 1, n, [&](size_t i, int) { return s.patchSourceFace(el[i].patch); });
-  array(o.f, "Float64", "Normals", 3, n, [&](size_t i, int c) { return el[i].normal[c]; });
-  array(o.f, "Float64", "Area", 1, n, [&](size_t i, int) { return el[i].area; });
-  array(o.f, "Float64", "Reflectance", 3, n, [&](size_t i, int c) { return el[i].rho[c]; });
-  array(o.f, "Float64", "Emission", 3, n, [&](size_t i, int c) { return el[i].Le[c]; });
-  array(o.f, "Float64", "Radiance", 3, n, [&](size_t i, int c) { return el[i].L[c]; });
-  array(o.f, "Float64", "Irradiance", 3, n, [&](size_t i, int c) { return el[i].Lin[c]; });
-  array(o.f, "Float64", "Radiosity", 3, n, [&](size_t i, int c) { return kPi * el[i].L[c]; });
+  array(o.f, "Int32", schema::kElementId, 1, n, [&](size_t i, int) { return double(i); });
+  array(o.f, "Int32", schema::kParent, 1, n, [&](size_t i, int) { return el[i].parent; });
+  array(o.f, "Int32", schema::kFirstChild, 1, n, [&](size_t i, int) { return el[i].firstChild; });
+  array(o.f, "Int32", schema::kLevel, 1, n, [&](size_t i, int) { return el[i].level; });
+  array(o.f, "Int32", schema::kPatchId, 1, n, [&](size_t i, int) { return el[i].patch; });
+  array(o.f, "Int32", schema::kSourceFace, 1, n, [&](size_t i, int) { return s.patchSourceFace(el[i].patch); });
+  array(o.f, "Float64", schema::kNormals, 3, n, [&](size_t i, int c) { return el[i].normal[c]; });
+  array(o.f, "Float64", schema::kArea, 1, n, [&](size_t i, int) { return el[i].area; });
+  array(o.f, "Float64", schema::kReflectance, 3, n, [&](size_t i, int c) { return el[i].rho[c]; });
+  array(o.f, "Float64", schema::kEmission, 3, n, [&](size_t i, int c) { return el[i].Le[c]; });
+  array(o.f, "Float64", schema::kRadiance, 3, n, [&](size_t i, int c) { return el[i].L[c]; });
+  array(o.f, "Float64", schema::kIrradiance, 3, n, [&](size_t i, int c) { return el[i].Lin[c]; });
+  array(o.f, "Float64", schema::kRadiosity, 3, n, [&](size_t i, int c) { return kPi * el[i].L[c]; });
   o.f << "      </CellData>\n" << kFooter;
   o.done();
 }
@@ -90,13 +92,13 @@ void writeLinks(const std::string& path, const RadiositySolution& s) {
   array(o.f, "Int64", "offsets", 1, ln.size(), [&](size_t i, int) { return double(2 * i + 2); });
   o.f << "      </Lines>\n      <CellData>\n";
   const size_t m = ln.size();
-  array(o.f, "Float64", "FormFactor", 1, m, [&](size_t i, int) { return ln[i].F; });
-  array(o.f, "Float32", "FormFactorSpread", 1, m, [&](size_t i, int) { return ln[i].Fspread; });
-  array(o.f, "Float32", "Visibility", 1, m, [&](size_t i, int) { return ln[i].vis; });
-  array(o.f, "UInt8", "VisClass", 1, m, [&](size_t i, int) { return int(ln[i].cls); });
-  array(o.f, "UInt8", "Rays", 1, m, [&](size_t i, int) { return int(ln[i].rays); });
-  array(o.f, "Int32", "Receiver", 1, m, [&](size_t i, int) { return ln[i].receiver; });
-  array(o.f, "Int32", "Source", 1, m, [&](size_t i, int) { return ln[i].source; });
+  array(o.f, "Float64", schema::kFormFactor, 1, m, [&](size_t i, int) { return ln[i].F; });
+  array(o.f, "Float32", schema::kFormFactorSpread, 1, m, [&](size_t i, int) { return ln[i].Fspread; });
+  array(o.f, "Float32", schema::kVisibility, 1, m, [&](size_t i, int) { return ln[i].vis; });
+  array(o.f, "UInt8", schema::kVisClass, 1, m, [&](size_t i, int) { return int(ln[i].cls); });
+  array(o.f, "UInt8", schema::kRays, 1, m, [&](size_t i, int) { return int(ln[i].rays); });
+  array(o.f, "Int32", schema::kReceiver, 1, m, [&](size_t i, int) { return ln[i].receiver; });
+  array(o.f, "Int32", schema::kSource, 1, m, [&](size_t i, int) { return ln[i].source; });
   o.f << "      </CellData>\n" << kFooter;
   o.done();
 }
@@ -186,15 +188,15 @@ void writeSolution(const std::string& path, const RadiositySolution& s, const st
   const fs::path p(path);
   const std::string stem = p.stem().string();
   const fs::path dir = p.parent_path();
-  const std::string h = stem + "_hierarchy.vtp", l = stem + "_links.vtp";
+  const std::string h = stem + schema::kHierarchyFileSuffix, l = stem + schema::kLinksFileSuffix;
   writeHierarchy((dir / h).string(), s, camera);
   writeLinks((dir / l).string(), s);
   Out o(path);
   o.f << "<?xml version=\"1.0\"?>\n"
          "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
          "  <vtkMultiBlockDataSet>\n"
-      << "    <DataSet index=\"0\" name=\"Hierarchy\" file=\"" << h << "\"/>\n"
-      << "    <DataSet index=\"1\" name=\"Links\" file=\"" << l << "\"/>\n"
+      << "    <DataSet index=\"0\" name=\"" << schema::kHierarchyBlock << "\" file=\"" << h << "\"/>\n"
+      << "    <DataSet index=\"1\" name=\"" << schema::kLinksBlock << "\" file=\"" << l << "\"/>\n"
       << "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
   o.done();
 }
@@ -231,23 +233,23 @@ LoadedSolution readSolution(const std::string& path) {
     if (f.empty()) throw Error(path + ": the " + std::string(block) + " block names no file");
     return (fs::path(path).parent_path() / f).string();
   };
-  const std::string hp = fileOf("Hierarchy"), lp = fileOf("Links");
+  const std::string hp = fileOf(schema::kHierarchyBlock), lp = fileOf(schema::kLinksBlock);
   const auto H = readArrays(hp);
   const ArrayData& off = get(H, hp, "offsets", 1);
   const size_t n = off.v.size();
   const ArrayData& pts = get(H, hp, "Points", 3);
   const ArrayData& conn = get(H, hp, "connectivity", 1);
-  const auto& par = need(H, hp, "Parent", 1, n).v;
-  const auto& fc = need(H, hp, "FirstChild", 1, n).v;
-  const auto& lev = need(H, hp, "Level", 1, n).v;
-  const auto& pid = need(H, hp, "PatchId", 1, n).v;
-  const auto& sf = need(H, hp, "SourceFace", 1, n).v;
-  const auto& nrm = need(H, hp, "Normals", 3, n).v;
-  const auto& area = need(H, hp, "Area", 1, n).v;
-  const auto& rho = need(H, hp, "Reflectance", 3, n).v;
-  const auto& le = need(H, hp, "Emission", 3, n).v;
-  const auto& L = need(H, hp, "Radiance", 3, n).v;
-  const auto& Lin = need(H, hp, "Irradiance", 3, n).v;
+  const auto& par = need(H, hp, schema::kParent, 1, n).v;
+  const auto& fc = need(H, hp, schema::kFirstChild, 1, n).v;
+  const auto& lev = need(H, hp, schema::kLevel, 1, n).v;
+  const auto& pid = need(H, hp, schema::kPatchId, 1, n).v;
+  const auto& sf = need(H, hp, schema::kSourceFace, 1, n).v;
+  const auto& nrm = need(H, hp, schema::kNormals, 3, n).v;
+  const auto& area = need(H, hp, schema::kArea, 1, n).v;
+  const auto& rho = need(H, hp, schema::kReflectance, 3, n).v;
+  const auto& le = need(H, hp, schema::kEmission, 3, n).v;
+  const auto& L = need(H, hp, schema::kRadiance, 3, n).v;
+  const auto& Lin = need(H, hp, schema::kIrradiance, 3, n).v;
   std::vector<Element> el(n);
   std::vector<int> sourceFace(n);
   size_t start = 0;
@@ -278,14 +280,14 @@ LoadedSolution readSolution(const std::string& path) {
     sourceFace[i] = int(sf[i]);
   }
   const auto K = readArrays(lp);
-  const size_t m = get(K, lp, "FormFactor", 1).v.size();
-  const auto& F = need(K, lp, "FormFactor", 1, m).v;
-  const auto& spread = need(K, lp, "FormFactorSpread", 1, m).v;
-  const auto& vis = need(K, lp, "Visibility", 1, m).v;
-  const auto& cls = need(K, lp, "VisClass", 1, m).v;
-  const auto& rays = need(K, lp, "Rays", 1, m).v;
-  const auto& rec = need(K, lp, "Receiver", 1, m).v;
-  const auto& src = need(K, lp, "Source", 1, m).v;
+  const size_t m = get(K, lp, schema::kFormFactor, 1).v.size();
+  const auto& F = need(K, lp, schema::kFormFactor, 1, m).v;
+  const auto& spread = need(K, lp, schema::kFormFactorSpread, 1, m).v;
+  const auto& vis = need(K, lp, schema::kVisibility, 1, m).v;
+  const auto& cls = need(K, lp, schema::kVisClass, 1, m).v;
+  const auto& rays = need(K, lp, schema::kRays, 1, m).v;
+  const auto& rec = need(K, lp, schema::kReceiver, 1, m).v;
+  const auto& src = need(K, lp, schema::kSource, 1, m).v;
   std::vector<Link> links(m);
   for (size_t i = 0; i < m; ++i) {
     Link& l = links[i];
@@ -299,15 +301,15 @@ LoadedSolution readSolution(const std::string& path) {
     l.rays = uint8_t(rays[i]);
   }
   LoadedSolution out;
-  if (H.count("CameraEye") && H.count("CameraTarget") && H.count("CameraUp") && H.count("CameraFovY")) {
-    const auto& e = need(H, hp, "CameraEye", 3, 1).v;
-    const auto& t = need(H, hp, "CameraTarget", 3, 1).v;
-    const auto& u = need(H, hp, "CameraUp", 3, 1).v;
+  if (H.count(schema::kCameraEye) && H.count(schema::kCameraTarget) && H.count(schema::kCameraUp) && H.count(schema::kCameraFovY)) {
+    const auto& e = need(H, hp, schema::kCameraEye, 3, 1).v;
+    const auto& t = need(H, hp, schema::kCameraTarget, 3, 1).v;
+    const auto& u = need(H, hp, schema::kCameraUp, 3, 1).v;
     Camera c;
     c.eye = Vec3(e[0], e[1], e[2]);
     c.target = Vec3(t[0], t[1], t[2]);
     c.up = Vec3(u[0], u[1], u[2]);
-    c.fovyDeg = need(H, hp, "CameraFovY", 1, 1).v[0];
+    c.fovyDeg = need(H, hp, schema::kCameraFovY, 1, 1).v[0];
     out.camera = c;
   }
   out.mesh = std::make_unique<PatchMesh>(meshOfElements(el, sourceFace));

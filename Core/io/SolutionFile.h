@@ -1,5 +1,6 @@
 #pragma once
-// The radiosity solution's file schema, defined once here: a VTK multiblock file (.vtm) that
+// The radiosity solution's file schema, defined once here (its array and block names in
+// io/SolutionSchema.h): a VTK multiblock file (.vtm) that
 // names two XML PolyData files beside it, written and read without VTK:
 //   <stem>_hierarchy.vtp  every element (polygon cells, element order): cell data ElementId,
 //                         Parent, FirstChild, Level, PatchId, SourceFace, Normals, Area,

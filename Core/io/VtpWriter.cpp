@@ -1,5 +1,6 @@
 #include "io/VtpWriter.h"
 #include "Error.h"
+#include "io/SolutionSchema.h"
 #include "io/VtkXml.h"
 #include "radiosity/Solution.h"
 
@@ -47,16 +48,16 @@ void writeElementsVtp(const std::string& path, const RadiositySolution& s) {
     dataArray(f, "Int64", "connectivity", 1, conn.size(), [&](size_t i, int) { return conn[i]; });
     dataArray(f, "Int64", "offsets", 1, offs.size(), [&](size_t i, int) { return offs[i]; });
   }
-  f << "      </Polys>\n      <CellData Scalars=\"Radiosity\">\n";
+  f << "      </Polys>\n      <CellData Scalars=\"" << schema::kRadiosity << "\">\n";
   const size_t n = leaves.size();
   auto E = [&](size_t i) -> const Element& { return el[leaves[i]]; };
-  dataArray(f, "Float64", "Radiosity", 3, n, [&](size_t i, int c) { return kPi * E(i).L[c]; });
-  dataArray(f, "Float64", "Radiance", 3, n, [&](size_t i, int c) { return E(i).L[c]; });
-  dataArray(f, "Float64", "Reflectance", 3, n, [&](size_t i, int c) { return E(i).rho[c]; });
-  dataArray(f, "Float64", "Emission", 3, n, [&](size_t i, int c) { return E(i).Le[c]; });
-  dataArray(f, "Int32", "PatchId", 1, n, [&](size_t i, int) { return E(i).patch; });
-  dataArray(f, "Int32", "Level", 1, n, [&](size_t i, int) { return E(i).level; });
-  dataArray(f, "Int32", "ElementId", 1, n, [&](size_t i, int) { return leaves[i]; });
+  dataArray(f, "Float64", schema::kRadiosity, 3, n, [&](size_t i, int c) { return kPi * E(i).L[c]; });
+  dataArray(f, "Float64", schema::kRadiance, 3, n, [&](size_t i, int c) { return E(i).L[c]; });
+  dataArray(f, "Float64", schema::kReflectance, 3, n, [&](size_t i, int c) { return E(i).rho[c]; });
+  dataArray(f, "Float64", schema::kEmission, 3, n, [&](size_t i, int c) { return E(i).Le[c]; });
+  dataArray(f, "Int32", schema::kPatchId, 1, n, [&](size_t i, int) { return E(i).patch; });
+  dataArray(f, "Int32", schema::kLevel, 1, n, [&](size_t i, int) { return E(i).level; });
+  dataArray(f, "Int32", schema::kElementId, 1, n, [&](size_t i, int) { return leaves[i]; });
   f << "      </CellData>\n" << vtkxml::kPolyDataFooter;
   out.done();
 }
@@ -76,11 +77,11 @@ void writeLinksVtp(const std::string& path, const RadiositySolution& s) {
   dataArray(f, "Int64", "connectivity", 1, 2 * ln.size(), [&](size_t i, int) { return int64_t(i); });
   dataArray(f, "Int64", "offsets", 1, ln.size(), [&](size_t i, int) { return int64_t(2 * i + 2); });
   f << "      </Lines>\n      <CellData>\n";
-  dataArray(f, "Float64", "FormFactor", 1, ln.size(), [&](size_t i, int) { return ln[i].F; });
-  dataArray(f, "Float32", "Visibility", 1, ln.size(), [&](size_t i, int) { return ln[i].vis; });
-  dataArray(f, "UInt8", "VisClass", 1, ln.size(), [&](size_t i, int) { return int(ln[i].cls); });
-  dataArray(f, "Int32", "Receiver", 1, ln.size(), [&](size_t i, int) { return ln[i].receiver; });
-  dataArray(f, "Int32", "Source", 1, ln.size(), [&](size_t i, int) { return ln[i].source; });
+  dataArray(f, "Float64", schema::kFormFactor, 1, ln.size(), [&](size_t i, int) { return ln[i].F; });
+  dataArray(f, "Float32", schema::kVisibility, 1, ln.size(), [&](size_t i, int) { return ln[i].vis; });
+  dataArray(f, "UInt8", schema::kVisClass, 1, ln.size(), [&](size_t i, int) { return int(ln[i].cls); });
+  dataArray(f, "Int32", schema::kReceiver, 1, ln.size(), [&](size_t i, int) { return ln[i].receiver; });
+  dataArray(f, "Int32", schema::kSource, 1, ln.size(), [&](size_t i, int) { return ln[i].source; });
   f << "      </CellData>\n" << vtkxml::kPolyDataFooter;
   out.done();
 }

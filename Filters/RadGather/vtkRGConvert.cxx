@@ -2,6 +2,7 @@
 
 #include "Error.h"
 #include "io/SolutionFile.h"
+#include "io/SolutionSchema.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
@@ -119,20 +120,20 @@ void writeCamera(const rg::Camera& c, vtkFieldData* fd) {
     a->SetTuple3(0, v.x, v.y, v.z);
     fd->AddArray(a);
   };
-  vec("CameraEye", c.eye);
-  vec("CameraTarget", c.target);
-  vec("CameraUp", c.up);
-  auto f = doubles("CameraFovY", 1, 1);
+  vec(rg::schema::kCameraEye, c.eye);
+  vec(rg::schema::kCameraTarget, c.target);
+  vec(rg::schema::kCameraUp, c.up);
+  auto f = doubles(rg::schema::kCameraFovY, 1, 1);
   f->SetValue(0, c.fovyDeg);
   fd->AddArray(f);
 }
 
 bool readCamera(vtkFieldData* fd, rg::Camera& c) {
   if (!fd) return false;
-  vtkDataArray* e = fd->GetArray("CameraEye");
-  vtkDataArray* t = fd->GetArray("CameraTarget");
-  vtkDataArray* u = fd->GetArray("CameraUp");
-  vtkDataArray* f = fd->GetArray("CameraFovY");
+  vtkDataArray* e = fd->GetArray(rg::schema::kCameraEye);
+  vtkDataArray* t = fd->GetArray(rg::schema::kCameraTarget);
+  vtkDataArray* u = fd->GetArray(rg::schema::kCameraUp);
+  vtkDataArray* f = fd->GetArray(rg::schema::kCameraFovY);
   if (!e || !t || !u || !f || e->GetNumberOfComponents() != 3 || t->GetNumberOfComponents() != 3 ||
       u->GetNumberOfComponents() != 3 || e->GetNumberOfTuples() < 1 || t->GetNumberOfTuples() < 1 ||
       u->GetNumberOfTuples() < 1 || f->GetNumberOfTuples() < 1)
@@ -156,9 +157,9 @@ void sceneToPolyData(const rg::Scene& s, vtkPolyData* out) {
     pts->SetPoint(static_cast<vtkIdType>(i), s.vertices[i].x, s.vertices[i].y, s.vertices[i].z);
   vtkNew<vtkCellArray> polys;
   const auto n = static_cast<vtkIdType>(s.faces.size());
-  auto rho = doubles("Reflectance", 3, n);
-  auto le = doubles("Emission", 3, n);
-  auto mat = ints("MaterialId", n);
+  auto rho = doubles(rg::schema::kReflectance, 3, n);
+  auto le = doubles(rg::schema::kEmission, 3, n);
+  auto mat = ints(rg::schema::kMaterialId, n);
   std::vector<vtkIdType> ids;
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Face& f = s.faces[i];
@@ -175,7 +176,7 @@ void sceneToPolyData(const rg::Scene& s, vtkPolyData* out) {
   out->GetCellData()->AddArray(le);
   out->GetCellData()->AddArray(mat);
   vtkNew<vtkStringArray> names;
-  names->SetName("MaterialNames");
+  names->SetName(rg::schema::kMaterialNames);
   for (const auto& m : s.materials) names->InsertNextValue(m.name);
   out->GetFieldData()->AddArray(names);
   if (s.camera) writeCamera(*s.camera, out->GetFieldData());
@@ -192,8 +193,8 @@ rg::Scene polyDataToScene(vtkPolyData* in, bool useArrays, const double defRho[3
     in->GetPoint(i, x);
     s.vertices[i] = rg::Vec3(x[0], x[1], x[2]);
   }
-  vtkDataArray* rho = useArrays ? cellArray(in, "Reflectance", 3, false) : nullptr;
-  vtkDataArray* le = useArrays ? cellArray(in, "Emission", 3, false) : nullptr;
+  vtkDataArray* rho = useArrays ? cellArray(in, rg::schema::kReflectance, 3, false) : nullptr;
+  vtkDataArray* le = useArrays ? cellArray(in, rg::schema::kEmission, 3, false) : nullptr;
   const rg::RGB dRho(defRho[0], defRho[1], defRho[2]);
   const rg::RGB dLe(defLe[0], defLe[1], defLe[2]);
 
@@ -227,9 +228,9 @@ void patchesToPolyData(const rg::PatchMesh& m, const std::vector<long long>& cel
   for (const auto& p : m.patches) polys.push_back(&p.poly);
   writePolygons(out, polys);
   const auto n = static_cast<vtkIdType>(m.patches.size());
-  auto rho = doubles("Reflectance", 3, n), le = doubles("Emission", 3, n), nrm = doubles("Normals", 3, n);
-  auto area = doubles("Area", 1, n);
-  auto src = ints("SourceFace", n), pid = ints("PatchId", n);
+  auto rho = doubles(rg::schema::kReflectance, 3, n), le = doubles(rg::schema::kEmission, 3, n), nrm = doubles(rg::schema::kNormals, 3, n);
+  auto area = doubles(rg::schema::kArea, 1, n);
+  auto src = ints(rg::schema::kSourceFace, n), pid = ints(rg::schema::kPatchId, n);
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Patch& p = m.patches[i];
     const rg::Material& mat = m.materials.at(p.material);
@@ -254,10 +255,10 @@ rg::PatchMesh polyDataToPatches(vtkPolyData* in) {
   requirePolygonsOnly(in, "radiosity: the input");
   const vtkIdType n = in->GetNumberOfCells();
   if (n == 0) throw rg::Error("radiosity: the input has no patches");
-  vtkDataArray* rho = cellArray(in, "Reflectance", 3, true);
-  vtkDataArray* le = cellArray(in, "Emission", 3, true);
-  vtkDataArray* nrm = cellArray(in, "Normals", 3, false);
-  vtkDataArray* src = cellArray(in, "SourceFace", 1, false);
+  vtkDataArray* rho = cellArray(in, rg::schema::kReflectance, 3, true);
+  vtkDataArray* le = cellArray(in, rg::schema::kEmission, 3, true);
+  vtkDataArray* nrm = cellArray(in, rg::schema::kNormals, 3, false);
+  vtkDataArray* src = cellArray(in, rg::schema::kSourceFace, 1, false);
   rg::PatchMesh m;
   rg::MaterialInterner material(m.materials);
   for (vtkIdType i = 0; i < n; ++i) {
@@ -302,9 +303,9 @@ void leavesToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   for (int i : leaves) polys.push_back(&el[i].poly);
   writePolygons(out, polys);
   const auto n = static_cast<vtkIdType>(leaves.size());
-  auto B = doubles("Radiosity", 3, n), L = doubles("Radiance", 3, n), rho = doubles("Reflectance", 3, n),
-       le = doubles("Emission", 3, n);
-  auto pid = ints("PatchId", n), lev = ints("Level", n), eid = ints("ElementId", n);
+  auto B = doubles(rg::schema::kRadiosity, 3, n), L = doubles(rg::schema::kRadiance, 3, n), rho = doubles(rg::schema::kReflectance, 3, n),
+       le = doubles(rg::schema::kEmission, 3, n);
+  auto pid = ints(rg::schema::kPatchId, n), lev = ints(rg::schema::kLevel, n), eid = ints(rg::schema::kElementId, n);
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Element& e = el[leaves[i]];
     setRGB(B, i, e.L * rg::kPi);
@@ -321,7 +322,7 @@ void leavesToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
                           static_cast<vtkDataArray*>(pid), static_cast<vtkDataArray*>(lev),
                           static_cast<vtkDataArray*>(eid)})
     cd->AddArray(a);
-  cd->SetActiveScalars("Radiosity");
+  cd->SetActiveScalars(rg::schema::kRadiosity);
 }
 
 void linksToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
@@ -333,18 +334,18 @@ void linksToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   pts->SetNumberOfPoints(2 * n);
   vtkNew<vtkCellArray> lines;
   lines->AllocateExact(n, 2 * n);
-  auto F = doubles("FormFactor", 1, n);
+  auto F = doubles(rg::schema::kFormFactor, 1, n);
   vtkNew<vtkFloatArray> spread, vis;
-  spread->SetName("FormFactorSpread");
+  spread->SetName(rg::schema::kFormFactorSpread);
   spread->SetNumberOfTuples(n);
-  vis->SetName("Visibility");
+  vis->SetName(rg::schema::kVisibility);
   vis->SetNumberOfTuples(n);
   vtkNew<vtkUnsignedCharArray> cls, rays;
-  cls->SetName("VisClass");
+  cls->SetName(rg::schema::kVisClass);
   cls->SetNumberOfTuples(n);
-  rays->SetName("Rays");
+  rays->SetName(rg::schema::kRays);
   rays->SetNumberOfTuples(n);
-  auto rec = ints("Receiver", n), src = ints("Source", n);
+  auto rec = ints(rg::schema::kReceiver, n), src = ints(rg::schema::kSource, n);
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Link& l = ln[i];
     const rg::Vec3 a = el.at(l.receiver).poly.centroid(), b = s.solution().sourceCentroid(l.source);
@@ -378,11 +379,11 @@ void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   for (const auto& e : el) polys.push_back(&e.poly);
   writePolygons(out, polys);
   const auto n = static_cast<vtkIdType>(el.size());
-  auto eid = ints("ElementId", n), par = ints("Parent", n), fc = ints("FirstChild", n), lev = ints("Level", n),
-       pid = ints("PatchId", n), sfc = ints("SourceFace", n);
-  auto nrm = doubles("Normals", 3, n), area = doubles("Area", 1, n), rho = doubles("Reflectance", 3, n),
-       le = doubles("Emission", 3, n), L = doubles("Radiance", 3, n), Lin = doubles("Irradiance", 3, n),
-       B = doubles("Radiosity", 3, n);
+  auto eid = ints(rg::schema::kElementId, n), par = ints(rg::schema::kParent, n), fc = ints(rg::schema::kFirstChild, n), lev = ints(rg::schema::kLevel, n),
+       pid = ints(rg::schema::kPatchId, n), sfc = ints(rg::schema::kSourceFace, n);
+  auto nrm = doubles(rg::schema::kNormals, 3, n), area = doubles(rg::schema::kArea, 1, n), rho = doubles(rg::schema::kReflectance, 3, n),
+       le = doubles(rg::schema::kEmission, 3, n), L = doubles(rg::schema::kRadiance, 3, n), Lin = doubles(rg::schema::kIrradiance, 3, n),
+       B = doubles(rg::schema::kRadiosity, 3, n);
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Element& e = el[i];
     eid->SetValue(i, static_cast<int>(i));
@@ -411,17 +412,17 @@ void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
   requirePolygonsOnly(h, "gather: the element hierarchy");
   const vtkIdType n = h->GetNumberOfCells();
   if (n == 0) throw rg::Error("gather: the element hierarchy is empty");
-  vtkDataArray* par = cellArray(h, "Parent", 1, true);
-  vtkDataArray* fc = cellArray(h, "FirstChild", 1, true);
-  vtkDataArray* lev = cellArray(h, "Level", 1, true);
-  vtkDataArray* pid = cellArray(h, "PatchId", 1, true);
-  vtkDataArray* rho = cellArray(h, "Reflectance", 3, true);
-  vtkDataArray* le = cellArray(h, "Emission", 3, true);
-  vtkDataArray* L = cellArray(h, "Radiance", 3, true);
-  vtkDataArray* Lin = cellArray(h, "Irradiance", 3, false);
-  vtkDataArray* nrm = cellArray(h, "Normals", 3, false);
-  vtkDataArray* area = cellArray(h, "Area", 1, false);
-  vtkDataArray* eid = cellArray(h, "ElementId", 1, false);
+  vtkDataArray* par = cellArray(h, rg::schema::kParent, 1, true);
+  vtkDataArray* fc = cellArray(h, rg::schema::kFirstChild, 1, true);
+  vtkDataArray* lev = cellArray(h, rg::schema::kLevel, 1, true);
+  vtkDataArray* pid = cellArray(h, rg::schema::kPatchId, 1, true);
+  vtkDataArray* rho = cellArray(h, rg::schema::kReflectance, 3, true);
+  vtkDataArray* le = cellArray(h, rg::schema::kEmission, 3, true);
+  vtkDataArray* L = cellArray(h, rg::schema::kRadiance, 3, true);
+  vtkDataArray* Lin = cellArray(h, rg::schema::kIrradiance, 3, false);
+  vtkDataArray* nrm = cellArray(h, rg::schema::kNormals, 3, false);
+  vtkDataArray* area = cellArray(h, rg::schema::kArea, 1, false);
+  vtkDataArray* eid = cellArray(h, rg::schema::kElementId, 1, false);
 
   elements.assign(static_cast<size_t>(n), rg::Element{});
   mesh = rg::PatchMesh{};
@@ -450,20 +451,20 @@ void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
   // The patches are the level-0 elements, which come first and in order (Core: the one
   // definition of how a restored solution's mesh is rebuilt).
   std::vector<int> sourceFace;
-  if (vtkDataArray* sf = cellArray(h, "SourceFace", 1, false))
+  if (vtkDataArray* sf = cellArray(h, rg::schema::kSourceFace, 1, false))
     for (vtkIdType i = 0; i < n; ++i) sourceFace.push_back(static_cast<int>(sf->GetComponent(i, 0)));
   mesh = rg::meshOfElements(elements, sourceFace);
 
   if (lk->GetNumberOfCells() != lk->GetNumberOfLines())
     throw rg::Error("gather: the links must be line cells only");
   const vtkIdType m = lk->GetNumberOfCells();
-  vtkDataArray* F = cellArray(lk, "FormFactor", 1, true);
-  vtkDataArray* vis = cellArray(lk, "Visibility", 1, true);
-  vtkDataArray* cls = cellArray(lk, "VisClass", 1, true);
-  vtkDataArray* rec = cellArray(lk, "Receiver", 1, true);
-  vtkDataArray* src = cellArray(lk, "Source", 1, true);
-  vtkDataArray* spread = cellArray(lk, "FormFactorSpread", 1, false);
-  vtkDataArray* rays = cellArray(lk, "Rays", 1, false);
+  vtkDataArray* F = cellArray(lk, rg::schema::kFormFactor, 1, true);
+  vtkDataArray* vis = cellArray(lk, rg::schema::kVisibility, 1, true);
+  vtkDataArray* cls = cellArray(lk, rg::schema::kVisClass, 1, true);
+  vtkDataArray* rec = cellArray(lk, rg::schema::kReceiver, 1, true);
+  vtkDataArray* src = cellArray(lk, rg::schema::kSource, 1, true);
+  vtkDataArray* spread = cellArray(lk, rg::schema::kFormFactorSpread, 1, false);
+  vtkDataArray* rays = cellArray(lk, rg::schema::kRays, 1, false);
   links.assign(static_cast<size_t>(m), rg::Link{});
   for (vtkIdType i = 0; i < m; ++i) {
     rg::Link& l = links[i];
