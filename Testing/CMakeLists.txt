@@ -1,4 +1,5 @@
 add_subdirectory(Core)
+add_subdirectory(Cli)
 
 # Python tests run with Debian's /usr/bin/python3, which sees ParaView's vtkmodules.
 set(RG_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that sees ParaView's vtkmodules")
