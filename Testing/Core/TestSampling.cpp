@@ -12,6 +12,7 @@
 // how unlikely a failure of a correct implementation would be for a random seed.
 #include "Error.h"
 #include "sampling/Sampling.h"
+#include "ChiSquare.h"
 
 #include <gtest/gtest.h>
 
@@ -23,99 +24,20 @@
 #include <vector>
 
 using namespace rg;
+namespace chi2 = rgtest::chi2;
 
 namespace {
 
 constexpr double kAlpha = 1e-3;
 constexpr int kNumChi2Tests = 13;  // keep equal to the number of expectChi2() calls below
 
-double sidakLevel() { return 1.0 - std::pow(1.0 - kAlpha, 1.0 / kNumChi2Tests); }
-
-// ----------------------------------------------------------------------------- statistics ----
-
-/// Regularized upper incomplete gamma function Q(a, x) (series for x < a+1, Lentz's continued
-/// fraction otherwise).
-double gammaQ(double a, double x) {
-  if (x <= 0.0) return 1.0;
-  double lpre = -x + a * std::log(x) - std::lgamma(a);
-  if (x < a + 1.0) {
-    double ap = a, term = 1.0 / a, sum = term;
-    for (int n = 0; n < 10000; ++n) {
-      ap += 1.0;
-      term *= x / ap;
-      sum += term;
-      if (std::fabs(term) < std::fabs(sum) * 1e-16) break;
-    }
-    return 1.0 - sum * std::exp(lpre);
-  }
-  const double tiny = 1e-300;
-  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
-  for (int i = 1; i < 10000; ++i) {
-    double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::fabs(d) < tiny) d = tiny;
-    c = b + an / c;
-    if (std::fabs(c) < tiny) c = tiny;
-    d = 1.0 / d;
-    double del = d * c;
-    h *= del;
-    if (std::fabs(del - 1.0) < 1e-16) break;
-  }
-  return std::exp(lpre) * h;
-}
-
-struct Chi2Result {
-  double pValue = 0, chi2 = 0;
-  int dof = 0;
-  std::string error;
-};
-
-/// Pearson chi-square test of observed counts against expected counts (same total), pooling
-/// bins with expected count below minExpected (pbrt-v4's scheme: sort by expected count, pool
-/// the small ones, keep pooling until the pool reaches minExpected). A bin with zero expected
-/// count may hold at most 1e-5 of the samples (rounding on a bin boundary), else the test fails.
-Chi2Result chi2Test(const std::vector<double>& obs, const std::vector<double>& expd,
-                    double minExpected = 5.0) {
-  Chi2Result r;
-  const size_t n = obs.size();
-  double total = std::accumulate(obs.begin(), obs.end(), 0.0);
-  std::vector<size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return expd[a] < expd[b]; });
-  double pooledObs = 0, pooledExp = 0;
-  int pooled = 0;
-  for (size_t i : idx) {
-    if (expd[i] == 0.0) {
-      if (obs[i] > total * 1e-5) {
-        r.error = "bin " + std::to_string(i) + " has expected count 0 but " + std::to_string(obs[i]) + " samples";
-        return r;
-      }
-    } else if (expd[i] < minExpected || (pooledExp > 0 && pooledExp < minExpected)) {
-      pooledObs += obs[i];
-      pooledExp += expd[i];
-      ++pooled;
-    } else {
-      r.chi2 += (obs[i] - expd[i]) * (obs[i] - expd[i]) / expd[i];
-      ++r.dof;
-    }
-  }
-  if (pooled > 0) {
-    r.chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp;
-    ++r.dof;
-  }
-  r.dof -= 1;
-  r.pValue = r.dof > 0 ? gammaQ(0.5 * r.dof, 0.5 * r.chi2) : 1.0;
-  return r;
-}
+const double kChi2Level = chi2::sidakLevel(kAlpha, kNumChi2Tests);
 
 void expectChi2(const std::vector<double>& obs, const std::vector<double>& expd, const char* what) {
-  Chi2Result r = chi2Test(obs, expd);
-  ASSERT_TRUE(r.error.empty()) << what << ": " << r.error;
-  EXPECT_GT(r.dof, 10) << what;
-  EXPECT_GT(r.pValue, sidakLevel()) << what << ": chi2 = " << r.chi2 << " with " << r.dof
-                                    << " dof, p = " << r.pValue;
+  chi2::expectChi2(obs, expd, what, kChi2Level);
 }
+
+// ----------------------------------------------------------------------------- statistics ----
 
 struct MeanSe {
   double mean = 0, se = 0;
@@ -456,7 +378,8 @@ TEST(CosineHemisphere, Chi2) {
   // Bins: 10 in z = cos(theta) x 20 in phi. With pdf cos/pi, P(z in [za,zb], phi in [pa,pb]) =
   // (pb - pa)/(2pi) * (zb^2 - za^2), exactly.
   const int NZ = 10, NP = 20, N = 200000;
-  std::vector<double> obs(NZ * NP, 0), expd(NZ * NP);
+  const chi2::ZPhiBins bins{NZ, NP};
+  std::vector<double> obs(bins.cells(), 0), expd(bins.cells());
   for (int i = 0; i < NZ; ++i)
     for (int k = 0; k < NP; ++k)
       expd[i * NP + k] = N * (1.0 / NP) * (std::pow((i + 1.0) / NZ, 2) - std::pow(double(i) / NZ, 2));
@@ -466,10 +389,7 @@ TEST(CosineHemisphere, Chi2) {
     Vec3 d = sampleCosineHemisphere(u1, u2);
     ASSERT_TRUE(isUnitFinite(d));
     ASSERT_GE(d.z, 0.0);
-    double phi = std::atan2(d.y, d.x);
-    if (phi < 0) phi += 2 * kPi;
-    int i = std::min(static_cast<int>(d.z * NZ), NZ - 1), k = std::min(static_cast<int>(phi / (2 * kPi) * NP), NP - 1);
-    obs[i * NP + k] += 1;
+    obs[bins.cellOf(d.z, chi2::ZPhiBins::azimuth(d.x, d.y))] += 1;
   }
   expectChi2(obs, expd, "cosine hemisphere");
 }
@@ -1063,8 +983,9 @@ namespace {
 /// boxPSA, exact (the box's phi interval is unwrapped over the periods it may cover).
 void boxChi2(const CosineBoxSampler& S, int N, uint64_t seed, const char* what) {
   const int NZ = 16, NP = 32;
+  const chi2::ZPhiBins bins{NZ, NP};
   double zlo = std::sqrt(1 - S.sin2Theta2()), zhi = std::sqrt(1 - S.sin2Theta1());
-  std::vector<double> obs(NZ * NP, 0), expd(NZ * NP, 0);
+  std::vector<double> obs(bins.cells(), 0), expd(bins.cells(), 0);
   double sum = 0;
   for (int i = 0; i < NZ; ++i)
     for (int k = 0; k < NP; ++k) {
@@ -1087,10 +1008,7 @@ void boxChi2(const CosineBoxSampler& S, int N, uint64_t seed, const char* what) 
     ASSERT_GE(lz, 0.0);
     // pdf() agrees with the density the cells assume.
     ASSERT_NEAR(S.pdf(d), lz / S.boxProjectedSolidAngle(), 1e-12 / S.boxProjectedSolidAngle()) << what;
-    double phi = std::atan2(glm::dot(d, S.bitangent()), glm::dot(d, S.tangent()));
-    if (phi < 0) phi += 2 * kPi;
-    int i = std::min(static_cast<int>(lz * NZ), NZ - 1), k = std::min(static_cast<int>(phi / (2 * kPi) * NP), NP - 1);
-    obs[i * NP + k] += 1;
+    obs[bins.cellOf(lz, chi2::ZPhiBins::azimuth(glm::dot(d, S.tangent()), glm::dot(d, S.bitangent())))] += 1;
   }
   expectChi2(obs, expd, what);
 }
