@@ -29,6 +29,14 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 
+# Testing is enabled first: the filters' tests (Filters/RadGather/Testing) are added with the module.
+if(RADGATHER_BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  # Python tests run with Debian's /usr/bin/python3, which sees ParaView's vtkmodules.
+  set(RG_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that sees ParaView's vtkmodules")
+endif()
+
 add_subdirectory(Core)
 add_subdirectory(Apps)
 if(RADGATHER_BUILD_FILTERS)
@@ -36,8 +44,6 @@ if(RADGATHER_BUILD_FILTERS)
 endif()
 
 if(RADGATHER_BUILD_TESTING)
-  enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(Testing)
 endif()
 if(RADGATHER_BUILD_BENCHMARKS)

@@ -7,6 +7,13 @@ find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingCore RemotingServerManage
 find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc IOCore RenderingCore
   OPTIONAL_COMPONENTS Python WrappingPythonCore)
+# The module's tests (RadGather/Testing) need its TEST_DEPENDS: vtk_module_build adds them if found.
+if(RADGATHER_BUILD_TESTING)
+  find_package(VTK REQUIRED COMPONENTS RenderingOpenGL2 InteractionStyle TestingRendering)
+  set(rg_enable_tests ON)
+else()
+  set(rg_enable_tests OFF)
+endif()
 
 include(GNUInstallDirs)
 # VTK modules, their Python modules and the plugin are shared libraries (the Core stays a
@@ -15,12 +22,15 @@ set(BUILD_SHARED_LIBS ON)
 set(RG_VTK_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
 # The Python package goes to <build>/lib/python3/site-packages/radgather.
 set(RG_PYTHON_SITE "lib/python3/site-packages" CACHE INTERNAL "")
+set(RADGATHER_PYTHONPATH "${CMAKE_BINARY_DIR}/${RG_PYTHON_SITE}" CACHE INTERNAL "PYTHONPATH for `import radgather`")
+set(RADGATHER_PLUGIN_FILE "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-plugins/RadGather/RadGather.so"
+  CACHE INTERNAL "the built ParaView plugin")
 
 vtk_module_scan(
   MODULE_FILES     "${CMAKE_CURRENT_SOURCE_DIR}/RadGather/vtk.module"
   REQUEST_MODULES  RadGather::Filters
   PROVIDES_MODULES rg_modules
-  ENABLE_TESTS     OFF)
+  ENABLE_TESTS     ${rg_enable_tests})
 
 vtk_module_build(
   MODULES             ${rg_modules}
@@ -47,7 +57,6 @@ set(RG_PY_FILES __init__.py progress.py)
 foreach(f IN LISTS RG_PY_FILES)
   configure_file(Python/radgather/${f} "${CMAKE_BINARY_DIR}/${RG_PYTHON_SITE}/radgather/${f}" COPYONLY)
 endforeach()
-set(RADGATHER_PYTHONPATH "${CMAKE_BINARY_DIR}/${RG_PYTHON_SITE}" CACHE INTERNAL "PYTHONPATH for `import radgather`")
 
 # ParaView plugin: client-server wrapping and server-manager XML of the same module.
 paraview_plugin_scan(
@@ -62,5 +71,3 @@ paraview_plugin_build(
   LIBRARY_SUBDIRECTORY      "paraview-plugins"
   DISABLE_XML_DOCUMENTATION ON
   TARGET                    RadGatherPlugins)
-set(RADGATHER_PLUGIN_FILE "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-plugins/RadGather/RadGather.so"
-  CACHE INTERNAL "the built ParaView plugin")

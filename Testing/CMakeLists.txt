@@ -1,8 +1,8 @@
 add_subdirectory(Core)
 add_subdirectory(Cli)
 
-# Python tests run with Debian's /usr/bin/python3, which sees ParaView's vtkmodules.
-set(RG_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that sees ParaView's vtkmodules")
+# The tests of the program and of its outputs that are not the filters' (those are in
+# Filters/RadGather/Testing, VTK's module layout). RG_SYSTEM_PYTHON: see the top-level CMakeLists.
 add_test(NAME Python.VtpReadback
   COMMAND ${RG_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_vtp_readback.py)
 set_tests_properties(Python.VtpReadback PROPERTIES
@@ -35,6 +35,3 @@ add_test(NAME Readme.examples
 set_tests_properties(Readme.examples PROPERTIES
   ENVIRONMENT "RG_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 1200 RESOURCE_LOCK source_out)
 
-if(RADGATHER_BUILD_FILTERS)
-  add_subdirectory(Filters)
-endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate the gathered-image baselines of Testing/Data/Baseline (run after an intended
+# Regenerate the gathered-image baselines of Filters/RadGather/Testing/Data/Baseline (run after an intended
 # change of the Core's estimators, and say why in the commit):
 #   scripts/make-baselines.sh [build-dir]     (default: ./build-vtk, else ./build)
 # The rendering baseline (TestRGRendering.png) is the test image that a failing
@@ -13,7 +13,7 @@ if [ -z "$build" ]; then
 fi
 build="$(cd "$build" && pwd)"  # absolute: the script changes directory below
 export PYTHONPATH="$build/lib/python3/site-packages${PYTHONPATH:+:$PYTHONPATH}"
-cd "$src/Testing/Python"
+cd "$src/Filters/RadGather/Testing/Python"
 /usr/bin/python3 - <<'PY'
 import os
 import radgather

@@ -1,17 +1,22 @@
+# GoogleTest tests of the Core, in folders that mirror Core's (geometry/, sampling/, scene/,
+# radiosity/, io/), built into one binary, RadGatherCoreTests. Shared by them: TestScenes.h (scene
+# builders, temporary files) and ChiSquare.h (the chi-square harness). TestCluster.cpp and
+# TestGather.cpp (radiosity/ and gather/) are still at this level.
 include(GoogleTest)
 add_executable(RadGatherCoreTests
-  TestGeometry.cpp
-  TestSceneIO.cpp
-  TestMgf.cpp
-  TestMeshing.cpp
-  TestRayScene.cpp
-  TestFormFactor.cpp
-  TestRadiosity.cpp
-  TestSampling.cpp
-  TestImage.cpp
+  geometry/TestGeometry.cpp
+  geometry/TestFormFactor.cpp
+  geometry/TestRayScene.cpp
+  sampling/TestSampling.cpp
+  scene/TestSceneIO.cpp
+  scene/TestMgf.cpp
+  scene/TestMeshing.cpp
+  radiosity/TestRadiosity.cpp
+  io/TestImage.cpp
   TestGather.cpp
   TestCluster.cpp
 )
+target_include_directories(RadGatherCoreTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(RadGatherCoreTests PRIVATE RadGatherCore OpenEXR::OpenEXR PNG::PNG
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(RadGatherCoreTests PRIVATE

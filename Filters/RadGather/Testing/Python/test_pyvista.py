@@ -12,7 +12,7 @@ import pytest
 import radgather
 import rgutil
 
-SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
 BUILD = os.environ.get("RG_BUILD_DIR", os.path.join(SRC, "build"))
 WITH_X = os.path.join(SRC, "Testing", "run-with-x.sh")  # its own Xvfb, set-up retried
 

@@ -9,7 +9,7 @@ import numpy as np
 import radgather
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-DATA = os.environ.get("RG_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "Data"))
+DATA = os.environ.get("RG_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "Data"))
 BASELINES = os.environ.get("RG_BASELINE_DIR",
                            os.path.join(os.path.dirname(__file__), "..", "Data", "Baseline"))
 CORNELL = os.path.join(DATA, "cornell_box.obj")

@@ -1,4 +1,4 @@
-"""Gathered images against the baseline Testing/Data/Baseline/cornell_nee_64.exr (the default
+"""Gathered images against the baseline ../Data/Baseline/cornell_nee_64.exr (the default
 estimator, nee, 64 x 64, 16 spp, gather seed 1; made by
 scripts/make-baselines.sh). The comparison (rgutil.compare, thresholds justified there) must
 let through what does not change the expectation (gather seed, thread count) and must fail

@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 
 import radgather
 
-SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
 CLI = os.environ["RG_CLI"]
 
 

@@ -6,7 +6,7 @@ import sys
 
 import rgutil
 
-SCRIPT = os.path.join(os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")),
+SCRIPT = os.path.join(os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "..")),
                       "Filters", "Python", "examples", "progress_bar.py")
 
 

@@ -14,7 +14,7 @@ import pytest
 
 import radgather
 
-SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SRC = os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
 CLI = os.environ["RG_CLI"]
 
 # Which filter (and ParaView proxy) holds each stage's options. The gather also has the solve's

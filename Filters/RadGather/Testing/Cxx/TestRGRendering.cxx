@@ -1,6 +1,6 @@
 // Renders the radiosity-coloured Cornell box mesh (leaf elements of vtkRGRadiosity, each cell
 // coloured by its Radiosity, tone-mapped, no lighting) from the scene camera and compares it
-// with Testing/Data/Baseline/TestRGRendering.png through vtkRegressionTestImage.
+// with ../Data/Baseline/TestRGRendering.png through vtkRegressionTestImage.
 //   TestRGRendering SCENE.obj -V baseline.png -T tmpdir [--drop-blue]
 // --drop-blue zeroes the blue channel of the colours: that run must FAIL the comparison
 // (ctest runs it with WILL_FAIL), so the image test is shown to catch a lost channel.

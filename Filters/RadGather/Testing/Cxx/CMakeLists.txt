@@ -1,0 +1,15 @@
+# ---- C++: the radiosity-coloured mesh against a baseline image (vtkRegressionTestImage) ----
+add_executable(TestRGRendering TestRGRendering.cxx)
+target_link_libraries(TestRGRendering PRIVATE RadGather::Filters VTK::RenderingCore
+  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
+vtk_module_autoinit(TARGETS TestRGRendering MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle)
+
+set(rg_render_args $<TARGET_FILE:TestRGRendering> ${rg_data}/cornell_box.obj
+  -V ${rg_baselines}/TestRGRendering.png -T ${rg_tmp})
+add_test(NAME Filters.Rendering COMMAND ${rg_with_x} 110 ${rg_render_args})
+# The same picture without its blue channel must fail the comparison (and say so).
+add_test(NAME Filters.RenderingDropBlueFails COMMAND ${rg_with_x} 130 ${rg_render_args} --drop-blue)
+set_tests_properties(Filters.RenderingDropBlueFails PROPERTIES
+  PASS_REGULAR_EXPRESSION "vtkRegressionTestImage: failed \\(blue dropped\\)")
+set_tests_properties(Filters.Rendering Filters.RenderingDropBlueFails PROPERTIES TIMEOUT 120
+  LABELS "${rg_labels}")
