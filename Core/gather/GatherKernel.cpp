@@ -93,17 +93,27 @@ const std::vector<Element>& GatherKernel::elements() const { return s_.elements(
 const RayScene& GatherKernel::rayScene() const { return s_.rayScene(); }
 int GatherKernel::patches() const { return s_.patches(); }
 
+namespace {
+/// The least share of a cluster receiver's link that a patch's table gives it (see table()).
+constexpr double kMinShare = 0.1;
+}  // namespace
+
 const LinkTable& GatherKernel::table(int leaf) const {
   std::call_once(tableOnce_[leaf], [&] {
     auto t = std::make_unique<LinkTable>();
     const auto& el = s_.elements();
     std::vector<double> w[4];
-    for (int a = leaf; a >= 0; a = el[a].parent) {
-      auto [b, e] = s_.linksOf(a);
+    // The links of the leaf, its ancestors, and its patch's cluster ancestors: their sources
+    // see every other patch exactly once.
+    auto add = [&](const Link* b, const Link* e, bool toCluster) {
       for (const Link* l = b; l != e; ++l) {
         // P_j ~ F_pj * vis_pj * L_j (paper eq. 7, with the link's visibility); links found
-        // occluded keep a small defensive weight, so the estimator stays unbiased.
-        const double vw = l->vis > 0 ? double(l->vis) : occludedWeight_;
+        // occluded keep a small defensive weight, so the estimator stays unbiased. A cluster
+        // receiver's F is its area average: the patch's share by orientation scales it.
+        // (At least kMinShare: a patch facing away from the source's centre may still see part
+        // of it, and a zero weight would never sample it.)
+        const double share = toCluster ? std::max(kMinShare, s_.receiverShare(*l, el[leaf].normal)) : 1.0;
+        const double vw = (l->vis > 0 ? double(l->vis) : occludedWeight_) * share;
         RGB L;
         if (l->fromCluster()) {
           L = clusterChoiceRadiance(clusterOfRef(l->source), el[leaf].poly.centroid(), el[leaf].normal);
@@ -121,7 +131,16 @@ const LinkTable& GatherKernel::table(int leaf) const {
         w[3].push_back(sum);
         t->entries.push_back({l->source, l->cls == VisClass::Full ? 1 : 0, {0, 0, 0, 0}});
       }
+    };
+    for (int a = leaf; a >= 0; a = el[a].parent) {
+      auto [b, e] = s_.linksOf(a);
+      add(b, e, false);
     }
+    if (s_.clusterReceiverLinks() > 0)
+      for (int c = s_.clusters().parentOfPatch(el[leaf].patch); c >= 0; c = s_.clusters().node(c).parent) {
+        auto [b, e] = s_.linksOfCluster(c);
+        add(b, e, true);
+      }
     const size_t n = t->entries.size();
     t->bySource.reserve(n);
     for (size_t i = 0; i < n; ++i) t->bySource.emplace_back(t->entries[i].source, int32_t(i));

@@ -73,19 +73,19 @@ void writeHierarchy(const std::string& path, const RadiositySolution& s, const s
   array(o.f, "Float64", schema::kRadiance, 3, n, [&](size_t i, int c) { return el[i].L[c]; });
   array(o.f, "Float64", schema::kIrradiance, 3, n, [&](size_t i, int c) { return el[i].Lin[c]; });
   array(o.f, "Float64", schema::kRadiosity, 3, n, [&](size_t i, int c) { return kPi * el[i].L[c]; });
+  if (s.clustered()) array(o.f, "Float64", schema::kExposure, 1, n, [&](size_t i, int) { return s.exposure(el[i].patch); });
   o.f << "      </CellData>\n" << kFooter;
   o.done();
 }
 
 void writeLinks(const std::string& path, const RadiositySolution& s) {
-  const auto& el = s.elements();
   const auto& ln = s.links();
   Out o(path);
   o.f << kHeader << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size() << "\">\n"
       << "      <Points>\n";
   array(o.f, "Float64", "Points", 3, 2 * ln.size(), [&](size_t i, int c) {
     const Link& l = ln[i / 2];
-    return (i % 2 == 0 ? el[l.receiver].poly.centroid() : s.sourceCentroid(l.source))[c];
+    return (i % 2 == 0 ? s.sourceCentroid(l.receiver) : s.sourceCentroid(l.source))[c];
   });
   o.f << "      </Points>\n      <Lines>\n";
   array(o.f, "Int64", "connectivity", 1, 2 * ln.size(), [&](size_t i, int) { return double(i); });
@@ -313,7 +313,14 @@ LoadedSolution readSolution(const std::string& path) {
     out.camera = c;
   }
   out.mesh = std::make_unique<PatchMesh>(meshOfElements(el, sourceFace));
-  out.solution = std::make_unique<RadiositySolution>(RadiositySolution::restore(*out.mesh, std::move(el), std::move(links)));
+  std::vector<double> exposure;
+  if (H.count(schema::kExposure)) {
+    const auto& ex = need(H, hp, schema::kExposure, 1, n).v;
+    for (size_t i = 0; i < n; ++i)
+      if (el[i].parent < 0) exposure.push_back(ex[i]);
+  }
+  out.solution = std::make_unique<RadiositySolution>(
+      RadiositySolution::restore(*out.mesh, std::move(el), std::move(links), std::move(exposure)));
   return out;
 }
 

@@ -20,6 +20,8 @@ inline constexpr const char* kEmission = "Emission";
 inline constexpr const char* kRadiance = "Radiance";
 inline constexpr const char* kIrradiance = "Irradiance";
 inline constexpr const char* kRadiosity = "Radiosity";  ///< pi Radiance, the active scalars
+/// Clustered solutions: the exposure of the element's patch (RadiositySolution::exposure).
+inline constexpr const char* kExposure = "Exposure";
 
 // ---- cell data of the links (one line cell per link) --------------------------------------------
 inline constexpr const char* kFormFactor = "FormFactor";

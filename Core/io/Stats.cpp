@@ -31,8 +31,8 @@ std::string summaryText(const SolveReport& r) {
                 s.linksOccluded, s.linksZeroDropped);
   o << buf;
   if (s.clusters > 0) {
-    std::snprintf(buf, sizeof buf, "  clusters  %d clusters over the patches, %d links from a cluster\n", s.clusters,
-                  s.clusterLinks);
+    std::snprintf(buf, sizeof buf, "  clusters  %d clusters over the patches, %d links from a cluster, %d to a cluster\n",
+                  s.clusters, s.clusterLinks, s.clusterReceiverLinks);
     o << buf;
   }
   std::snprintf(buf, sizeof buf,
@@ -84,6 +84,7 @@ std::string statsJson(const SolveReport& r) {
                     {"links_zero_dropped", s.linksZeroDropped},
                     {"clusters", s.clusters},
                     {"cluster_links", s.clusterLinks},
+                    {"cluster_receiver_links", s.clusterReceiverLinks},
                     {"peak_memory_bytes", s.peakMemoryBytes},
                     {"iterations", s.iterations},
                     {"refine_passes", s.refinePasses},

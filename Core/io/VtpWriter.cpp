@@ -63,7 +63,6 @@ void writeElementsVtp(const std::string& path, const RadiositySolution& s) {
 }
 
 void writeLinksVtp(const std::string& path, const RadiositySolution& s) {
-  const auto& el = s.elements();
   const auto& ln = s.links();
   vtkxml::Out out(path);
   std::ofstream& f = out.f;
@@ -71,7 +70,7 @@ void writeLinksVtp(const std::string& path, const RadiositySolution& s) {
     << "      <Points>\n";
   dataArray(f, "Float64", "Points", 3, 2 * ln.size(), [&](size_t i, int c) {
     const Link& l = ln[i / 2];
-    return (i % 2 == 0 ? el[l.receiver].poly.centroid() : s.sourceCentroid(l.source))[c];
+    return (i % 2 == 0 ? s.sourceCentroid(l.receiver) : s.sourceCentroid(l.source))[c];
   });
   f << "      </Points>\n      <Lines>\n";
   dataArray(f, "Int64", "connectivity", 1, 2 * ln.size(), [&](size_t i, int) { return int64_t(i); });

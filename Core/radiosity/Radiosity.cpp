@@ -46,20 +46,20 @@ struct LinkRng {
 
 // The shadow-ray pairs of a link: k x k stratified points x on the receiver, paired with the
 // strata of the source by a permutation, from the link's own stream (seed, receiver, source).
-// sampleSource(s1, s2, ny) maps a stratified pair to a point y on the source and its normal.
-// Sums G' = cos_x cos_y r^2 / r^4 over the pairs that face each other, and over those also
-// visible.
+// sampleReceiver(s1, s2, nx) and sampleSource(s1, s2, ny) map a stratified pair to a point on
+// the receiver or the source and its normal. Sums G' = cos_x cos_y r^2 / r^4 over the pairs
+// that face each other, and over those also visible.
 struct PairTally {
   int pairs = 0, contrib = 0, seen = 0;
   double g = 0, gVisible = 0;
 };
-template <class SampleSource>
-PairTally castPairs(const Link& l, const Element& r, uint64_t seed, int visRays, const RayScene& rays,
-                    SampleSource&& sampleSource) {
+template <class SampleReceiver, class SampleSource, class OnPair>
+PairTally castPairs(const Link& l, uint64_t seed, int visRays, const RayScene& rays, SampleReceiver&& sampleReceiver,
+                    SampleSource&& sampleSource, OnPair&& onPair) {
   const int k = std::max(1, int(std::lround(std::sqrt(double(visRays)))));
   PairTally t;
   t.pairs = k * k;
-  LinkRng rng(seed, uint64_t(l.receiver), uint64_t(int64_t(l.source)));
+  LinkRng rng(seed, uint64_t(int64_t(l.receiver)), uint64_t(int64_t(l.source)));
   int perm[256];
   std::iota(perm, perm + t.pairs, 0);
   for (int i = t.pairs - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % uint64_t(i + 1)]);
@@ -67,26 +67,56 @@ PairTally castPairs(const Link& l, const Element& r, uint64_t seed, int visRays,
     const int ri = i, si = perm[i];
     // Draw in a fixed order (the order of evaluation of function arguments is unspecified).
     const double a1 = rng.uniform(), a2 = rng.uniform(), b1 = rng.uniform(), b2 = rng.uniform();
-    const Vec3 x = r.poly.sampleUniform((ri % k + a1) / k, (ri / k + a2) / k);
-    Vec3 ny;
+    Vec3 nx, ny;
+    const Vec3 x = sampleReceiver((ri % k + a1) / k, (ri / k + a2) / k, nx);
     const Vec3 y = sampleSource((si % k + b1) / k, (si / k + b2) / k, ny);
     const Vec3 d = y - x;
     const double d2 = glm::dot(d, d);
     if (!(d2 > 0)) continue;
-    const double cx = glm::dot(d, r.normal), cy = -glm::dot(d, ny);
+    const double cx = glm::dot(d, nx), cy = -glm::dot(d, ny);
     if (cx <= 0 || cy <= 0) continue;
     const double g = cx * cy / (d2 * d2);
     ++t.contrib;
     t.g += g;
-    if (rays.visible(x, r.normal, y, ny)) { t.gVisible += g; ++t.seen; }
+    const bool v = rays.visible(x, nx, y, ny);
+    if (v) { t.gVisible += g; ++t.seen; }
+    onPair(v);
   }
   return t;
 }
 
+// The bounding box of a link endpoint and its diagonal.
+Bounds polyBounds(const Polygon& p) {
+  Bounds b;
+  for (int m = 0; m < p.n; ++m) b.extend(p.v[size_t(m)]);
+  return b;
+}
+double boxGap(const Bounds& a, const Bounds& b) {
+  const Vec3 d = glm::max(Vec3(0.0), glm::max(a.lo - b.hi, b.lo - a.hi));
+  return glm::length(d);
+}
+// Whether some corner of the box lies strictly in front of the plane through p0 with normal n.
+bool boxInFront(const Bounds& box, const Vec3& p0, const Vec3& n) {
+  const double h0 = glm::dot(p0, n);
+  for (int m = 0; m < 8; ++m) {
+    const Vec3 q((m & 1) ? box.hi.x : box.lo.x, (m & 2) ? box.hi.y : box.lo.y, (m & 4) ? box.hi.z : box.lo.z);
+    if (glm::dot(q, n) > h0 + 1e-12 * (std::abs(h0) + 1)) return true;
+  }
+  return false;
+}
+
 constexpr size_t kMaxElements = 20'000'000;
-/// A receiver links to a cluster only if the distance from the receiver's bounding sphere to
-/// the cluster's box is more than this times the box's diagonal (Barnes-Hut opening, theta = 1).
+/// Two endpoints, one of them a cluster, are linked only if the gap between their bounding boxes
+/// is more than this times the larger box diagonal (Barnes-Hut opening, theta = 1); otherwise
+/// the larger one is opened.
 constexpr double kClusterOpening = 1.0;
+/// A cluster link that is partly visible is refined at this times its bound: a cluster's
+/// radiance is averaged with the weights of its patches' exposure to the whole scene, not to
+/// this receiver, so where visibility and radiance vary together over the source (the floor
+/// in a block's shadow, hidden from the receiver too) the link carries the wrong mean. On the
+/// Cornell box at 1,281 patches the reflected power against all pairs was -1.24% at 1, -0.61%
+/// at 4 and -0.31% at 16 (84 k, 94 k and 124 k links).
+constexpr double kPartialClusterRefine = 16;
 } // namespace
 
 RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
@@ -122,6 +152,10 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
       (opt_.clustering == C::Auto && stats_.patches >= RadiosityOptions::kAutoClusterPatches))
     sol_.clusters_ = ClusterTree(mesh);
   stats_.clusters = sol_.clusters_.size();
+  if (!sol_.clusters_.empty()) {
+    exposurePairs_ = std::vector<std::atomic<uint64_t>>(mesh.patches.size());
+    exposureSeen_ = std::vector<std::atomic<uint64_t>>(mesh.patches.size());
+  }
   sol_.pullClusters();
   threshold_ *= opt_.eps;
   minArea_ = opt_.minAreaRel * totalArea;
@@ -139,36 +173,67 @@ bool RadiositySolver::report(double f, const char* phase) {
   return true;
 }
 
-// A cluster source: k x k stratified pairs, x on the receiver and y on the cluster in
-// proportion to area (a patch by its area, then a point on it), give the unbiased estimate
-//   F = A_c / (pi N) sum G(x, y),  G = cos_x cos_y / r^2,
-// of sum_j F(receiver -> patch j), and vis = sum G v / sum G as for an element source.
+Vec3 RadiositySolver::samplePoint(int32_t ref, double s1, double s2, Vec3& n, int& patch) const {
+  if (isClusterRef(ref)) {
+    // In proportion to area: a patch by its share, then a point in it.
+    const int j = sol_.clusters_.samplePatch(clusterOfRef(ref), s1);
+    const Element& e = sol_.elements_[size_t(j)];
+    n = e.normal;
+    patch = j;
+    return e.poly.sampleUniform(s1, s2);
+  }
+  const Element& e = sol_.elements_[size_t(ref)];
+  n = e.normal;
+  patch = e.patch;
+  return e.poly.sampleUniform(s1, s2);
+}
+
+void RadiositySolver::countExposure(int px, int py, bool visible) const {
+  if (exposurePairs_.empty()) return;
+  exposurePairs_[size_t(px)].fetch_add(1, std::memory_order_relaxed);
+  exposurePairs_[size_t(py)].fetch_add(1, std::memory_order_relaxed);
+  if (visible) {
+    exposureSeen_[size_t(px)].fetch_add(1, std::memory_order_relaxed);
+    exposureSeen_[size_t(py)].fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+Bounds RadiositySolver::endpointBox(int32_t ref) const {
+  return isClusterRef(ref) ? sol_.clusters_.node(clusterOfRef(ref)).box : polyBounds(sol_.elements_[size_t(ref)].poly);
+}
+
+// A link with a cluster at one end or both: k x k stratified pairs, x on the receiver and y on
+// the source, each in proportion to area over the endpoint, give the unbiased estimate
+//   F = A_s / (pi N) sum G(x, y),  G = cos_x cos_y / r^2,
+// of (1 / A_r) sum_i A_i sum_j F(i -> j) over the receiver's patches i (or its one element) and
+// the source's j, and vis = sum G v / sum G as for two elements.
 void RadiositySolver::evaluateClusterLink(Link& l) const {
-  const Element& r = sol_.elements_[l.receiver];
   const ClusterTree& tree = sol_.clusters_;
-  const int c = clusterOfRef(l.source);
-  const ClusterNode& nd = tree.node(c);
-  // The bound from the cluster's projected area, seen from the receiver's centroid.
+  // A bound from the projected areas seen from the endpoints' centres.
   {
-    const Vec3 xc = r.poly.centroid(), cc = 0.5 * (nd.box.lo + nd.box.hi);
+    const Vec3 xc = sol_.sourceCentroid(l.receiver), cc = sol_.sourceCentroid(l.source);
     const Vec3 d = cc - xc;
     const double d2 = glm::dot(d, d);
     double fe = 0;
     if (d2 > 0) {
       const Vec3 w = d / std::sqrt(d2);
-      fe = std::max(0.0, glm::dot(w, r.normal)) * tree.projectedArea(c, -w) / (kPi * d2);
+      const double cr = l.toCluster() ? tree.projectedArea(clusterOfRef(l.receiver), w) / sol_.endpointArea(l.receiver)
+                                      : std::max(0.0, glm::dot(w, sol_.elements_[size_t(l.receiver)].normal));
+      const double ps = l.fromCluster() ? tree.projectedArea(clusterOfRef(l.source), -w)
+                                        : sol_.elements_[size_t(l.source)].area *
+                                              std::max(0.0, -glm::dot(w, sol_.elements_[size_t(l.source)].normal));
+      fe = cr * ps / (kPi * d2);
     }
     l.Fspread = static_cast<float>(std::min(fe, 1.0));
   }
-  // Points on the cluster in proportion to area: a patch by its share, then a point in it.
-  const PairTally t = castPairs(l, r, opt_.seed, opt_.visRays, *sol_.rays_, [&](double s1, double s2, Vec3& ny) {
-    const int j = tree.samplePatch(c, s1);
-    const Element& s = sol_.elements_[size_t(j)];
-    ny = s.normal;
-    return s.poly.sampleUniform(s1, s2);
-  });
+  int px = -1, py = -1;
+  const PairTally t = castPairs(
+      l, opt_.seed, opt_.visRays, *sol_.rays_,
+      [&](double s1, double s2, Vec3& n) { return samplePoint(l.receiver, s1, s2, n, px); },
+      [&](double s1, double s2, Vec3& n) { return samplePoint(l.source, s1, s2, n, py); },
+      [&](bool v) { countExposure(px, py, v); });
   l.rays = static_cast<uint8_t>(t.contrib);
-  l.F = nd.area * t.g / (kPi * t.pairs);
+  l.F = sol_.endpointArea(l.source) * t.g / (kPi * t.pairs);
   if (!std::isfinite(l.F)) l.F = 0;
   l.vis = t.g > 0 ? static_cast<float>(t.gVisible / t.g) : 0.0f;
   // Never 'full' (no shaft proves a cluster's inside empty) and never 'occluded': 16 blocked
@@ -177,51 +242,52 @@ void RadiositySolver::evaluateClusterLink(Link& l) const {
   l.cls = VisClass::Partial;
 }
 
-bool RadiositySolver::mayLink(int ri, int32_t s) const {
-  const Element& r = sol_.elements_[size_t(ri)];
+bool RadiositySolver::mayLink(int32_t r, int32_t s) const {
+  if (isClusterRef(r)) {
+    // Disjoint from the source (the hierarchy walks keep them so). An element source must have
+    // some of the cluster in front of it.
+    if (isClusterRef(s)) return true;
+    const Element& e = sol_.elements_[size_t(s)];
+    return boxInFront(sol_.clusters_.node(clusterOfRef(r)).box, e.poly.v[0], e.normal);
+  }
+  const Element& re = sol_.elements_[size_t(r)];
   if (!isClusterRef(s)) {
     const Element& e = sol_.elements_[size_t(s)];
-    return e.patch != r.patch && mayFaceEachOther(r.poly, r.normal, e.poly, e.normal);
+    return e.patch != re.patch && mayFaceEachOther(re.poly, re.normal, e.poly, e.normal);
   }
-  const ClusterNode& nd = sol_.clusters_.node(clusterOfRef(s));
-  if (sol_.clusters_.contains(clusterOfRef(s), r.patch)) return true;  // opened, not linked
-  // Some corner of the box in front of the receiver's plane (strictly).
-  const double h0 = glm::dot(r.poly.v[0], r.normal);
-  for (int m = 0; m < 8; ++m) {
-    const Vec3 q((m & 1) ? nd.box.hi.x : nd.box.lo.x, (m & 2) ? nd.box.hi.y : nd.box.lo.y,
-                 (m & 4) ? nd.box.hi.z : nd.box.lo.z);
-    if (glm::dot(q, r.normal) > h0 + 1e-12 * (std::abs(h0) + 1)) return true;
-  }
-  return false;
+  if (sol_.clusters_.contains(clusterOfRef(s), re.patch)) return true;  // opened, not linked
+  return boxInFront(sol_.clusters_.node(clusterOfRef(s)).box, re.poly.v[0], re.normal);
 }
 
-void RadiositySolver::linkToClusters(int i, std::vector<Link>& out) const {
+// The dual walk of the cluster tree (after Gray and Moore's dual-tree recursion): a pair of
+// disjoint endpoints is linked when their boxes are far apart for their size, else the larger
+// one is opened; a cluster paired with itself opens into all pairs of its children. The links
+// made on the way partition the pairs of distinct patches, so each patch's links and its cluster
+// ancestors' links see every other patch exactly once.
+void RadiositySolver::linkPair(int32_t r, int32_t s, std::vector<Link>& out) const {
   const ClusterTree& tree = sol_.clusters_;
-  const Element& r = sol_.elements_[size_t(i)];
-  const Vec3 xc = r.poly.centroid();
-  double radius = 0;
-  for (int m = 0; m < r.poly.n; ++m) radius = std::max(radius, glm::length(r.poly.v[size_t(m)] - xc));
-  std::vector<int32_t> stack{clusterRef(0)};
-  while (!stack.empty()) {
-    const int32_t s = stack.back();
-    stack.pop_back();
-    if (!mayLink(i, s)) continue;
-    if (isClusterRef(s)) {
-      const int c = clusterOfRef(s);
-      const ClusterNode& nd = tree.node(c);
-      const Vec3 q = glm::clamp(xc, nd.box.lo, nd.box.hi);
-      const double gap = glm::length(xc - q) - radius;
-      if (tree.contains(c, i) || !(gap > kClusterOpening * nd.box.diagonal())) {
-        for (int ch : nd.child) stack.push_back(childRef(ch));
-        continue;
-      }
-    }
-    out.push_back(Link::candidate(i, s));
+  if (r == s) {
+    if (!isClusterRef(r)) return;
+    const ClusterNode& nd = tree.node(clusterOfRef(r));
+    for (int a : nd.child)
+      for (int b : nd.child) linkPair(childRef(a), childRef(b), out);
+    return;
+  }
+  if (!mayLink(r, s)) return;
+  if (!isClusterRef(r) && !isClusterRef(s)) { out.push_back(Link::candidate(r, s)); return; }
+  const Bounds br = endpointBox(r), bs = endpointBox(s);
+  const double dr = br.diagonal(), ds = bs.diagonal();
+  if (boxGap(br, bs) > kClusterOpening * std::max(dr, ds)) { out.push_back(Link::candidate(r, s)); return; }
+  const bool openR = isClusterRef(r) && (dr >= ds || !isClusterRef(s));
+  if (openR) {
+    for (int a : tree.node(clusterOfRef(r)).child) linkPair(childRef(a), s, out);
+  } else {
+    for (int b : tree.node(clusterOfRef(s)).child) linkPair(r, childRef(b), out);
   }
 }
 
 void RadiositySolver::evaluateLink(Link& l) const {
-  if (l.fromCluster()) { evaluateClusterLink(l); return; }
+  if (l.fromCluster() || l.toCluster()) { evaluateClusterLink(l); return; }
   const Element& r = sol_.elements_[l.receiver];
   const Element& s = sol_.elements_[l.source];
   double fmin, fmax;
@@ -229,10 +295,11 @@ void RadiositySolver::evaluateLink(Link& l) const {
   l.Fspread = static_cast<float>(fmax - fmin);
   if (!(l.F > 0)) { l.F = 0; l.vis = 0; l.cls = VisClass::Occluded; l.rays = 0; return; }
   if (l.cls == VisClass::Full && l.rays == 0) { l.vis = 1; return; }  // inherited from parent
-  const PairTally t = castPairs(l, r, opt_.seed, opt_.visRays, *sol_.rays_, [&](double s1, double s2, Vec3& ny) {
-    ny = s.normal;
-    return s.poly.sampleUniform(s1, s2);
-  });
+  const PairTally t = castPairs(
+      l, opt_.seed, opt_.visRays, *sol_.rays_,
+      [&](double s1, double s2, Vec3& n) { n = r.normal; return r.poly.sampleUniform(s1, s2); },
+      [&](double s1, double s2, Vec3& n) { n = s.normal; return s.poly.sampleUniform(s1, s2); },
+      [&](bool v) { countExposure(r.patch, s.patch, v); });
   const double wsum = t.g, wvis = t.gVisible;
   const int contrib = t.contrib, seen = t.seen;
   l.rays = static_cast<uint8_t>(contrib);
@@ -276,33 +343,42 @@ void RadiositySolver::evaluate(std::vector<Link>& links) {
 namespace {
 // A link worth keeping: some form factor, or (a cluster source whose samples all missed) a
 // positive bound that keeps it refinable.
-bool carries(const Link& l) { return l.F > 0 || (l.fromCluster() && l.Fspread > 0); }
+bool carries(const Link& l) { return l.F > 0 || ((l.fromCluster() || l.toCluster()) && l.Fspread > 0); }
 }  // namespace
 
 void RadiositySolver::buildInitialLinks() {
-  // Every ordered pair of mutually facing patches, evaluated in blocks of receivers: the peak
-  // memory is one block's candidates, and progress (and abort) is reported between blocks
-  // from the calling thread. The order, hence the result, does not depend on the block size.
   const int n = static_cast<int>(mesh_.patches.size());
   sol_.links_.clear();
   std::vector<Link> cand;
+  auto keep = [&](std::vector<Link>& links) {
+    for (auto& l : links) {
+      if (!carries(l)) { stats_.linksZeroDropped++; continue; }
+      sol_.links_.push_back(l);
+    }
+  };
+  if (!sol_.clusters_.empty()) {
+    // The dual walk (no rays; O(n) links), then the candidates evaluated in blocks, with
+    // progress between them.
+    linkPair(clusterRef(0), clusterRef(0), cand);
+    const size_t block = 1 << 16;
+    std::vector<Link> part;
+    for (size_t b0 = 0; b0 < cand.size(); b0 += block) {
+      part.assign(cand.begin() + std::ptrdiff_t(b0), cand.begin() + std::ptrdiff_t(std::min(cand.size(), b0 + block)));
+      evaluate(part);
+      keep(part);
+      if (!report(0.5 * double(b0 + part.size()) / double(cand.size()), "initial links"))
+        throw Error("radiosity: aborted", ErrorKind::Aborted);
+    }
+    return;
+  }
+  // Every ordered pair of mutually facing patches, evaluated in blocks of receivers: the peak
+  // memory is one block's candidates, and progress (and abort) is reported between blocks
+  // from the calling thread. The order, hence the result, does not depend on the block size.
   const size_t blockPairs = 1 << 16;
   int i = 0;
-  const bool clustered = !sol_.clusters_.empty();
-  std::vector<std::vector<Link>> perReceiver(clustered ? 512 : 0);
   while (i < n) {
     cand.clear();
-    if (clustered) {
-      // The tree walks of a block of receivers in parallel, appended in receiver order.
-      const int i1 = std::min(n, i + int(perReceiver.size()));
-      tbb::parallel_for(i, i1, [&](int r) {
-        perReceiver[size_t(r - i)].clear();
-        linkToClusters(r, perReceiver[size_t(r - i)]);
-      });
-      for (int r = i; r < i1; ++r) cand.insert(cand.end(), perReceiver[size_t(r - i)].begin(), perReceiver[size_t(r - i)].end());
-      i = i1;
-    }
-    for (; !clustered && i < n && cand.size() < blockPairs; ++i) {
+    for (; i < n && cand.size() < blockPairs; ++i) {
       for (int j = 0; j < n; ++j) {
         if (i == j) continue;
         const Element& a = sol_.elements_[i];
@@ -312,10 +388,7 @@ void RadiositySolver::buildInitialLinks() {
       }
     }
     evaluate(cand);
-    for (auto& l : cand) {
-      if (!carries(l)) { stats_.linksZeroDropped++; continue; }
-      sol_.links_.push_back(l);
-    }
+    keep(cand);
     if (!report(0.5 * double(i) / n, "initial links")) throw Error("radiosity: aborted", ErrorKind::Aborted);
   }
 }
@@ -365,6 +438,37 @@ void RadiositySolver::subdivide(int e) {
   sol_.elements_[e].firstChild = first;
 }
 
+// A link with a cluster at one end or both. The bound uses the source's brightest patch, since
+// the link spreads a cluster's mean over it (a lamp in a cluster of ceiling tiles would lose its
+// distribution). The larger endpoint by area is split: a cluster into its two children
+// (clusters or patches), an element into its four quarters while they stay above the minimum
+// area.
+void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending,
+                                        bool& changed) {
+  const double Ls = l.fromCluster() ? sol_.clusterMaxRadiance(clusterOfRef(l.source)) : sol_.elements_[size_t(l.source)].L.maxc();
+  const double Ar = sol_.endpointArea(l.receiver), As = sol_.endpointArea(l.source);
+  const double oracle =
+      kPi * Ls * std::max(l.F, double(l.Fspread)) * Ar * (l.vis < 1 ? kPartialClusterRefine : 1.0);
+  if (!(oracle > threshold_)) { keep.push_back(l); return; }
+  const bool rOk = l.toCluster() || Ar * 0.25 >= minArea_, sOk = l.fromCluster() || As * 0.25 >= minArea_;
+  if (!rOk && !sOk) { keep.push_back(l); return; }
+  changed = true;
+  const bool splitR = rOk && (Ar > As || !sOk);
+  const int32_t x = splitR ? l.receiver : l.source;
+  int32_t ch[4];
+  int nch = 0;
+  if (isClusterRef(x)) {
+    for (int k : sol_.clusters_.node(clusterOfRef(x)).child) ch[nch++] = childRef(k);
+  } else {
+    subdivide(x);
+    for (int k = 0; k < 4; ++k) ch[nch++] = sol_.elements_[size_t(x)].firstChild + k;
+  }
+  for (int k = 0; k < nch; ++k) {
+    const int32_t r = splitR ? ch[k] : l.receiver, s = splitR ? l.source : ch[k];
+    if (mayLink(r, s)) pending.push_back(Link::candidate(r, s));
+  }
+}
+
 void RadiositySolver::refinePass(bool& changed) {
   changed = false;
   std::vector<Link> keep;
@@ -379,27 +483,11 @@ void RadiositySolver::refinePass(bool& changed) {
       // Occluded links carry nothing in the solver but stay in the store: the final gather
       // keeps a small defensive probability for them (16 rays may miss a gap).
       if (l.cls == VisClass::Occluded) { keep.push_back(l); continue; }
-      const Element& r = sol_.elements_[l.receiver];
-      if (l.fromCluster()) {
-        // A cluster source: the bound uses the cluster's brightest patch, since the link spreads
-        // the cluster's mean over it (a lamp in a cluster of ceiling tiles would lose its
-        // distribution). Split the receiver if it is the larger and may be, else the cluster
-        // (into its two children, clusters or patches).
-        const int c = clusterOfRef(l.source);
-        const ClusterNode& nd = sol_.clusters_.node(c);
-        const double oracle = kPi * sol_.clusterMaxRadiance(c) * std::max(l.F, double(l.Fspread)) * r.area;
-        if (!(oracle > threshold_)) { keep.push_back(l); continue; }
-        changed = true;
-        if (r.area * 0.25 >= minArea_ && r.area > nd.area) {
-          subdivide(l.receiver);
-          const int first = sol_.elements_[l.receiver].firstChild;
-          for (int k = 0; k < 4; ++k) pending.push_back(Link::candidate(first + k, l.source));
-        } else {
-          for (int k : nd.child)
-            if (mayLink(l.receiver, childRef(k))) pending.push_back(Link::candidate(l.receiver, childRef(k)));
-        }
+      if (l.fromCluster() || l.toCluster()) {
+        refineClusterLink(l, keep, pending, changed);
         continue;
       }
+      const Element& r = sol_.elements_[l.receiver];
       const Element& s = sol_.elements_[l.source];
       const double dF = opt_.oracle == RadiosityOptions::Oracle::BFA || l.cls != VisClass::Full
                             ? l.F : double(l.Fspread);
@@ -462,13 +550,17 @@ void RadiositySolver::sweep() {
   tbb::parallel_for(0, ne, [&](int e) {
     RGB g(0.0);
     const Vec3 centroid = sol_.clustered() ? sol_.elements_[e].poly.centroid() : Vec3(0.0);
-    for (int i = sol_.linkOffset_[e]; i < sol_.linkOffset_[e + 1]; ++i) {
+    for (int i = sol_.linkOffset_[size_t(e)]; i < sol_.linkOffset_[size_t(e) + 1]; ++i) {
       const Link& l = sol_.links_[i];
       g += (l.fromCluster() ? sol_.clusterRadianceSeen(clusterOfRef(l.source), centroid, sol_.elements_[e].normal) : sol_.elements_[l.source].L) *
            l.transport();
     }
     sol_.elements_[e].Lin = g;
   });
+  if (sol_.clusterReceiverLinks() > 0) {
+    sol_.gatherClusterReceivers(perPatch_);
+    for (int p = 0; p < stats_.patches; ++p) sol_.elements_[size_t(p)].Lin += perPatch_[size_t(p)];
+  }
   tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0)); });
   sol_.pullClusters();
   stats_.totalPower = patchPower();
@@ -485,7 +577,17 @@ void RadiositySolver::sweep() {
 //    a uniform furnace), and the sweeps go on from there.
 void RadiositySolver::solveSystem() {
   sol_.buildIndex();
-  sol_.updateExposure();
+  if (!exposurePairs_.empty()) {
+    // Each patch's exposure: the fraction of the facing shadow-ray pairs with an end on it that
+    // were unblocked, over every link evaluated so far (integer counts: the same for any thread
+    // count). A ceiling tile behind a lamp gets 0 however its links are clustered.
+    std::vector<double> e(exposurePairs_.size(), 1.0);
+    for (size_t p = 0; p < e.size(); ++p) {
+      const uint64_t n = exposurePairs_[p].load();
+      if (n > 0) e[p] = double(exposureSeen_[p].load()) / double(n);
+    }
+    sol_.exposure_ = std::move(e);
+  }
   sol_.pullClusters();
   auto& el = sol_.elements_;
   std::vector<RGB> before(el.size());
@@ -564,6 +666,7 @@ void RadiositySolver::solve() {
   }
   stats_.linksFull = stats_.linksPartial = stats_.linksOccluded = 0;
   stats_.clusterLinks = static_cast<int>(sol_.clusterLinks());
+  stats_.clusterReceiverLinks = static_cast<int>(sol_.clusterReceiverLinks());
   struct rusage ru {};
   if (getrusage(RUSAGE_SELF, &ru) == 0) stats_.peakMemoryBytes = double(ru.ru_maxrss) * 1024.0;  // Linux: KiB
   for (const auto& l : sol_.links_)
@@ -592,6 +695,7 @@ RadiosityStats statsOf(const RadiositySolution& sol) {
   st.hasEmitter = st.emittedPower > 0;
   st.clusters = sol.clusters().size();
   st.clusterLinks = static_cast<int>(sol.clusterLinks());
+  st.clusterReceiverLinks = static_cast<int>(sol.clusterReceiverLinks());
   st.linkStoreBytes = double(sol.links().size() * sizeof(Link));
   st.elementStoreBytes = double(sol.elements().size() * sizeof(Element));
   st.converged = true;

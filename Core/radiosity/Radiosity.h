@@ -6,6 +6,7 @@
 #include "geometry/Geometry.h"
 #include "scene/Meshing.h"
 #include "radiosity/Solution.h"
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -55,6 +56,7 @@ struct RadiosityStats {
   int linksZeroDropped = 0;  ///< candidate links dropped because their form factor is 0
   int clusters = 0;          ///< nodes of the cluster hierarchy (0: not clustered)
   int clusterLinks = 0;      ///< links whose source is a cluster
+  int clusterReceiverLinks = 0;  ///< links whose receiver is a cluster
   double peakMemoryBytes = 0;  ///< the process's peak resident set at the end of the solve
   int iterations = 0, refinePasses = 0;
   uint64_t shadowRays = 0, formFactors = 0;
@@ -102,10 +104,16 @@ private:
   void evaluate(std::vector<Link>& links);
   void evaluateLink(Link& l) const;
   void evaluateClusterLink(Link& l) const;
-  /// Candidate links from receiver patch i to the cluster tree's nodes (geometric opening).
-  void linkToClusters(int i, std::vector<Link>& out) const;
+  /// Candidate links between the endpoints r and s and their descendants (the dual walk).
+  void linkPair(int32_t r, int32_t s, std::vector<Link>& out) const;
   /// Whether the link from receiver r to source s may carry light (for new links).
-  bool mayLink(int r, int32_t s) const;
+  bool mayLink(int32_t r, int32_t s) const;
+  /// A point on a link endpoint (element or cluster, in proportion to area) and its normal.
+  Vec3 samplePoint(int32_t ref, double s1, double s2, Vec3& n, int& patch) const;
+  /// One facing shadow-ray pair between patches px and py, for the patches' exposure.
+  void countExposure(int px, int py, bool visible) const;
+  Bounds endpointBox(int32_t ref) const;
+  void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
   void subdivide(int e);
   RGB pushPull(int e, const RGB& down);
   void solveSystem();
@@ -120,6 +128,9 @@ private:
   RadiosityStats stats_;
   double minArea_ = 0;
   double threshold_ = 0;
+  std::vector<RGB> perPatch_;  ///< the sweep's gather over cluster receivers
+  /// Per patch (clustered solves): facing shadow-ray pairs with an end on it, and those unblocked.
+  mutable std::vector<std::atomic<uint64_t>> exposurePairs_, exposureSeen_;
 };
 
 } // namespace rg

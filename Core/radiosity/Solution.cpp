@@ -2,6 +2,7 @@
 #include "Error.h"
 #include "geometry/RayScene.h"
 
+#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -113,6 +114,7 @@ void RadiositySolution::updateExposure() {
   if (clusters_.empty()) return;
   std::vector<double> num(size_t(patches()), 0.0), den(size_t(patches()), 0.0);
   for (const Link& l : links_) {
+    if (l.toCluster()) continue;
     const Element& r = elements_[size_t(l.receiver)];
     num[size_t(r.patch)] += r.area * l.transport();
     den[size_t(r.patch)] += r.area * l.F;
@@ -120,6 +122,176 @@ void RadiositySolution::updateExposure() {
   exposure_.assign(size_t(patches()), 1.0);
   for (size_t p = 0; p < exposure_.size(); ++p)
     if (den[p] > 0) exposure_[p] = std::clamp(num[p] / den[p], 0.0, 1.0);
+}
+
+Vec3 RadiositySolution::receiverDirection(const Link& l) const {
+  const Vec3 d = sourceCentroid(l.source) - sourceCentroid(l.receiver);
+  const double len = glm::length(d);
+  return len > 0 ? d / len : Vec3(0.0);
+}
+
+namespace {
+// Sum over the axes a of |w_a| max(0, s_a n_a), s_a the sign of w_a: a unit area's per-axis
+// projection toward w (axisProjection of one patch's bins, per unit area).
+double unitProjection(const Vec3& n, const Vec3& w) {
+  double p = 0;
+  for (int a = 0; a < 3; ++a) p += std::abs(w[a]) * std::max(0.0, w[a] > 0 ? n[a] : -n[a]);
+  return p;
+}
+}  // namespace
+
+double RadiositySolution::receiverShare(const Link& l, const Vec3& n) const {
+  const ClusterNode& nd = clusters_.node(clusterOfRef(l.receiver));
+  const Vec3 w = receiverDirection(l);
+  const double P = axisProjection(nd.axisArea, w);
+  return P > 0 ? nd.area * unitProjection(n, w) / P : 0.0;
+}
+
+namespace {
+// A cluster receiver's link is spread over its nodes this many levels down (patches met on the
+// way stay), by their point form factors toward the source, and then within each node by
+// orientation (clusterRadianceSeen weighs the source side the same way). Measured on the
+// Cornell box at 1,281 patches, the reflected power against all pairs: spread at the receiver
+// itself -1.33%, four levels down see Clustering.AgreesWithAllPairsOnTheCornellBox.
+constexpr int kPushDepth = 4;
+}  // namespace
+
+double RadiositySolution::pushWeight(int32_t node, const Link& l) const {
+  Vec3 c;
+  double P;
+  const Vec3 y = sourceCentroid(l.source);
+  Vec3 u;
+  double d2;
+  if (isClusterRef(node)) {
+    const ClusterNode& nd = clusters_.node(clusterOfRef(node));
+    c = 0.5 * (nd.box.lo + nd.box.hi);
+    const Vec3 d = y - c;
+    d2 = glm::dot(d, d);
+    if (!(d2 > 0)) return 0;
+    u = d / std::sqrt(d2);
+    P = axisProjection(nd.axisArea, u);
+  } else {
+    const Element& e = elements_[size_t(node)];
+    c = e.poly.centroid();
+    const Vec3 d = y - c;
+    d2 = glm::dot(d, d);
+    if (!(d2 > 0)) return 0;
+    u = d / std::sqrt(d2);
+    P = e.area * std::max(0.0, glm::dot(e.normal, u));
+  }
+  const double Q = isClusterRef(l.source) ? axisProjection(clusters_.node(clusterOfRef(l.source)).axisArea, -u)
+                                          : elements_[size_t(l.source)].area *
+                                                std::max(0.0, -glm::dot(elements_[size_t(l.source)].normal, u));
+  return P * Q / d2;
+}
+
+template <class Value> void RadiositySolution::pushToPatches(Value&& value, std::vector<RGB>& perPatch) const {
+  const int nc = clusters_.size();
+  perPatch.assign(size_t(patches()), RGB(0.0));
+  if (clusterReceiverLinks_ == 0 || nc == 0) return;
+  const size_t ne = elements_.size();
+  const size_t first = size_t(linkOffset_[ne]);  // the cluster receivers' links follow the elements'
+  const size_t m = links_.size() - first;
+  // Pass 1, per link: its value and the sum of its push weights over the receiver's nodes
+  // kPushDepth levels down.
+  std::vector<RGB> val(m);
+  std::vector<double> norm(m, 0.0);
+  tbb::parallel_for(size_t(0), m, [&](size_t i) {
+    const Link& l = links_[first + i];
+    val[i] = value(l);
+    int32_t stack[kPushDepth + 2];
+    int depth[kPushDepth + 2], top = 0;
+    stack[top] = l.receiver;
+    depth[top++] = 0;
+    double sum = 0;
+    while (top > 0) {
+      --top;
+      const int32_t k = stack[top];
+      const int d = depth[top];
+      if (!isClusterRef(k) || d == kPushDepth) { sum += pushWeight(k, l); continue; }
+      for (int ch : clusters_.node(clusterOfRef(k)).child) {
+        stack[top] = childRef(ch);
+        depth[top++] = d + 1;
+      }
+    }
+    norm[i] = sum;
+  });
+  // Pass 2, per node that some receiver pushes to (clusters exactly kPushDepth below it, patches
+  // at most that far): its fraction of each such link, into per-axis bins (x+, y+, z+, x-, y-,
+  // z-) of value * A_R f / P(u) |u_a| for a cluster (spread by orientation below), or straight to
+  // a patch as value * A_R f / A_patch.
+  std::vector<std::array<RGB, 6>> bins(static_cast<size_t>(nc));
+  auto frac = [&](int32_t node, const Link* l, double& f) {
+    const size_t i = size_t(l - links_.data()) - first;
+    const ClusterNode& nr = clusters_.node(clusterOfRef(l->receiver));
+    if (norm[i] > 0) { f = nr.area * pushWeight(node, *l) / norm[i]; return true; }
+    return false;
+  };
+  tbb::parallel_for(0, nc, [&](int c) {
+    std::array<RGB, 6> b;
+    b.fill(RGB(0.0));
+    int r = c;
+    for (int up = 0; up < kPushDepth && r >= 0; ++up) r = clusters_.node(r).parent;
+    if (r >= 0) {
+      const ClusterNode& nd = clusters_.node(c);
+      auto [lb, le] = linksOfCluster(r);
+      for (const Link* l = lb; l != le; ++l) {
+        double f;
+        if (!frac(clusterRef(c), l, f)) continue;
+        const Vec3 y = sourceCentroid(l->source), d = y - 0.5 * (nd.box.lo + nd.box.hi);
+        const double len = glm::length(d);
+        if (!(len > 0)) continue;
+        const Vec3 u = d / len;
+        const double P = axisProjection(nd.axisArea, u);
+        if (!(P > 0)) continue;
+        const RGB v = val[size_t(l - links_.data()) - first] * (f / P);
+        for (int a = 0; a < 3; ++a) b[size_t(u[a] > 0 ? a : a + 3)] += v * std::abs(u[a]);
+      }
+    }
+    bins[size_t(c)] = b;
+  });
+  // Parents have smaller indices than their children: top-down is low to high.
+  for (int c = 1; c < nc; ++c) {
+    const int par = clusters_.node(c).parent;
+    for (int a = 0; a < 6; ++a) bins[size_t(c)][size_t(a)] += bins[size_t(par)][size_t(a)];
+  }
+  tbb::parallel_for(0, patches(), [&](int p) {
+    const int c = clusters_.parentOfPatch(p);
+    if (c < 0) return;
+    const Element& e = elements_[size_t(p)];
+    const Vec3& n = e.normal;
+    RGB g(0.0);
+    for (int a = 0; a < 3; ++a)
+      g += bins[size_t(c)][size_t(a)] * std::max(0.0, n[a]) + bins[size_t(c)][size_t(a) + 3] * std::max(0.0, -n[a]);
+    // The links of the receivers at most kPushDepth above the patch push to it directly.
+    int r = c;
+    for (int up = 1; up <= kPushDepth && r >= 0; ++up, r = clusters_.node(r).parent) {
+      auto [lb, le] = linksOfCluster(r);
+      for (const Link* l = lb; l != le; ++l) {
+        double f;
+        if (frac(int32_t(p), l, f)) g += val[size_t(l - links_.data()) - first] * (f / e.area);
+      }
+    }
+    perPatch[size_t(p)] = g;
+  });
+}
+
+void RadiositySolution::gatherClusterReceivers(std::vector<RGB>& perPatch) const {
+  pushToPatches(
+      [&](const Link& l) {
+        const RGB L = isClusterRef(l.source) ? clusterRadianceSeenByCluster(clusterOfRef(l.source), clusterOfRef(l.receiver))
+                                             : elements_[size_t(l.source)].L;
+        return L * l.transport();
+      },
+      perPatch);
+}
+
+std::vector<double> RadiositySolution::clusterReceiverTransport() const {
+  std::vector<RGB> perPatch;
+  pushToPatches([](const Link& l) { return RGB(l.transport()); }, perPatch);
+  std::vector<double> t(perPatch.size());
+  for (size_t p = 0; p < t.size(); ++p) t[p] = perPatch[p].r;
+  return t;
 }
 
 void RadiositySolution::pullClusters() {
@@ -186,7 +358,8 @@ namespace {
 constexpr int kSeenDepth = 4;
 }  // namespace
 
-RGB RadiositySolution::clusterRadianceSeen(int c, const Vec3& x, const Vec3& n) const {
+template <class ReceiverFactor>
+RGB RadiositySolution::radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv) const {
   int nodes[1 << kSeenDepth], m = 0;
   int stack[kSeenDepth + 2], depth[kSeenDepth + 2], top = 0;
   stack[top] = c;
@@ -212,7 +385,9 @@ RGB RadiositySolution::clusterRadianceSeen(int c, const Vec3& x, const Vec3& n) 
       const Vec3 w = x - e.poly.centroid();
       const double d2 = glm::dot(w, w);
       if (!(d2 > 0)) continue;
-      const double g = std::max(0.0, glm::dot(e.normal, w)) * std::max(0.0, -glm::dot(n, w)) / (d2 * d2);
+      const double len = std::sqrt(d2);
+      const Vec3 u = w / len;
+      const double g = std::max(0.0, glm::dot(e.normal, u)) * recv(u) / d2;
       const double aw = e.area * (exposure_.empty() ? 1.0 : exposure_[size_t(-1 - k)]);
       num += e.L * (aw * g);
       den += aw * g;
@@ -223,16 +398,29 @@ RGB RadiositySolution::clusterRadianceSeen(int c, const Vec3& x, const Vec3& n) 
     const double d2 = glm::dot(w, w);
     if (!(d2 > 0)) continue;
     const double len = std::sqrt(d2);
-    // The node's exposed projected area toward x times cos_x / r^2 (its point form factor), and
-    // the same sums weighted by radiance: clusterRadiance's quotient, times that factor.
+    // The node's exposed projected area toward x times the receiver's factor / r^2 (its point
+    // form factor), and the same sums weighted by radiance: clusterRadiance's quotient, times
+    // that factor.
     const Vec3 u = w / len;
-    const double f = std::max(0.0, -glm::dot(n, w)) / (len * d2);
+    const double f = recv(u) / d2;
     const double g = axisProjection(clusterA_[size_t(k)], u) * f;
     if (!(g > 0)) continue;
     num += axisProjection(clusterL_[size_t(k)], u) * f;
     den += g;
   }
   return den > 0 ? num / den : clusterRadiance(c, x);
+}
+
+RGB RadiositySolution::clusterRadianceSeen(int c, const Vec3& x, const Vec3& n) const {
+  // cos at the receiver, u pointing from the node to x.
+  return radianceSeen(c, x, [&](const Vec3& u) { return std::max(0.0, -glm::dot(n, u)); });
+}
+
+RGB RadiositySolution::clusterRadianceSeenByCluster(int c, int r) const {
+  const ClusterNode& nr = clusters_.node(r);
+  const Vec3 x = 0.5 * (nr.box.lo + nr.box.hi);
+  // The receiver cluster's projected area toward the node, per unit of its area.
+  return radianceSeen(c, x, [&](const Vec3& u) { return axisProjection(nr.axisArea, -u) / nr.area; });
 }
 
 Vec3 RadiositySolution::sourceCentroid(int32_t s) const {
@@ -242,18 +430,23 @@ Vec3 RadiositySolution::sourceCentroid(int32_t s) const {
 }
 
 void RadiositySolution::buildIndex() {
+  const int32_t ne = static_cast<int32_t>(elements_.size());
+  // Element receivers by index, then cluster receivers by cluster.
+  auto key = [ne](int32_t r) { return r >= 0 ? r : ne + clusterOfRef(r); };
   std::stable_sort(links_.begin(), links_.end(),
-                   [](const Link& a, const Link& b) { return a.receiver < b.receiver; });
-  linkOffset_.assign(elements_.size() + 1, 0);
-  clusterLinks_ = 0;
+                   [&](const Link& a, const Link& b) { return key(a.receiver) < key(b.receiver); });
+  linkOffset_.assign(elements_.size() + size_t(clusters_.size()) + 1, 0);
+  clusterLinks_ = clusterReceiverLinks_ = 0;
   for (const Link& l : links_) {
-    linkOffset_[l.receiver + 1]++;
+    linkOffset_[size_t(key(l.receiver)) + 1]++;
     clusterLinks_ += l.fromCluster();
+    clusterReceiverLinks_ += l.toCluster();
   }
-  for (size_t i = 0; i < elements_.size(); ++i) linkOffset_[i + 1] += linkOffset_[i];
+  for (size_t i = 0; i + 1 < linkOffset_.size(); ++i) linkOffset_[i + 1] += linkOffset_[i];
 }
 
-RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<Element> el, std::vector<Link> links) {
+RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<Element> el, std::vector<Link> links,
+                                             std::vector<double> exposure) {
 
   const int P = static_cast<int>(mesh.patches.size());
   const int n = static_cast<int>(el.size());
@@ -274,18 +467,25 @@ RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<
   }
   RadiositySolution s(mesh);
   // Cluster sources: the tree is rebuilt from the mesh (it depends on the patches alone).
-  if (std::any_of(links.begin(), links.end(), [](const Link& l) { return l.fromCluster(); }))
+  if (std::any_of(links.begin(), links.end(), [](const Link& l) { return l.fromCluster() || l.toCluster(); }))
     s.clusters_ = ClusterTree(mesh);
   const int nc = s.clusters_.size();
   for (const Link& l : links)
-    if (l.receiver < 0 || l.receiver >= n || l.source >= n || (l.source < 0 && !l.fromCluster()) ||
-        (l.fromCluster() && clusterOfRef(l.source) >= nc) || !std::isfinite(l.F) || !(l.vis >= 0 && l.vis <= 1))
+    if (l.receiver >= n || (l.receiver < 0 && !l.toCluster()) || (l.toCluster() && clusterOfRef(l.receiver) >= nc) ||
+        l.source >= n || (l.source < 0 && !l.fromCluster()) || (l.fromCluster() && clusterOfRef(l.source) >= nc) ||
+        l.source == l.receiver || !std::isfinite(l.F) || !(l.vis >= 0 && l.vis <= 1))
       throw Error("restore: a link has invalid endpoints or values");
   s.elements_ = std::move(el);
   s.links_ = std::move(links);
   s.buildIndex();
   s.buildFrames();
-  s.updateExposure();
+  if (!s.clusters_.empty() && exposure.size() == size_t(P)) {
+    for (double& x : exposure)
+      if (!(x >= 0 && x <= 1)) throw Error("restore: an exposure is not in [0, 1]");
+    s.exposure_ = std::move(exposure);
+  } else {
+    s.updateExposure();
+  }
   s.pullClusters();
   s.rays_ = makeRayScene(mesh);
   return s;

@@ -39,6 +39,8 @@ struct Element {
 /// A link carries light from `source` to `receiver`:  Lin_receiver += F * vis * L_source,
 /// where F = F(receiver -> source) is the unoccluded form factor.
 struct Link {
+  /// An element, or a cluster (then the link's transport is spread over the cluster's patches
+  /// by orientation: RadiositySolution::receiverShare).
   int32_t receiver = -1;
   int32_t source = -1; ///< an element, or a cluster (isClusterRef, radiosity/Cluster.h)
   double F = 0;        ///< unoccluded form factor receiver -> source
@@ -51,6 +53,7 @@ struct Link {
   uint8_t rays = 0;    ///< shadow rays cast for it (0 if the class was inherited)
   double transport() const { return F * double(vis); }
   bool fromCluster() const { return isClusterRef(source); }
+  bool toCluster() const { return isClusterRef(receiver); }
   /// A link to be evaluated: class partial (tested), no rays yet.
   static Link candidate(int32_t receiver, int32_t source) {
     Link l;
@@ -67,7 +70,13 @@ public:
   /// be the patches, in order; parent/child indices must form the quadtrees; link endpoints
   /// must be valid element indices; values finite. Builds the per-receiver index and the ray
   /// scene of the mesh, which must outlive the solution. Throws rg::Error (input) otherwise.
-  static RadiositySolution restore(const PatchMesh& mesh, std::vector<Element> elements, std::vector<Link> links);
+  /// exposure: one value per patch as saved (exposure()); empty for an older file, which then
+  /// gets the exposure from its links (sum of A F vis over sum of A F per patch).
+  static RadiositySolution restore(const PatchMesh& mesh, std::vector<Element> elements, std::vector<Link> links,
+                                   std::vector<double> exposure = {});
+  /// The patch's exposure in [0, 1]: the fraction of the solver's shadow rays with an end on it
+  /// that were unblocked (1 when unclustered). Cluster radiances weigh patches by area times it.
+  double exposure(int patch) const { return exposure_.empty() ? 1.0 : exposure_[size_t(patch)]; }
 
   const std::vector<Element>& elements() const { return elements_; }
   const std::vector<Link>& links() const { return links_; }
@@ -75,11 +84,35 @@ public:
   std::pair<const Link*, const Link*> linksOf(int e) const {
     return {links_.data() + linkOffset_[e], links_.data() + linkOffset_[e + 1]};
   }
+  /// Links whose receiver is cluster c.
+  std::pair<const Link*, const Link*> linksOfCluster(int c) const {
+    const size_t i = elements_.size() + size_t(c);
+    return {links_.data() + linkOffset_[i], links_.data() + linkOffset_[i + 1]};
+  }
+  /// The share of a cluster-receiver link's transport that a unit area of a patch with normal n
+  /// receives: the link carries F = (1 / A_R) sum_j A_j F(j -> source) (the receiver cluster's
+  /// area-average form factor), and spreads it over the cluster's patches in proportion to their
+  /// projected area toward the source, A_R P(n, w) / sum_j A_j P(n_j, w), w the unit vector
+  /// from the cluster's box centre to the source and P the per-axis projection of
+  /// axisProjection (exact for axis-aligned normals). The shares conserve the link's power
+  /// exactly: sum_j A_j share_j = A_R.
+  double receiverShare(const Link& l, const Vec3& n) const;
+  /// The unit vector from a cluster receiver's box centre to the link's source (0 if they meet).
+  Vec3 receiverDirection(const Link& l) const;
+  /// Per patch, the radiance units gathered over the links of its cluster ancestors:
+  /// sum of receiverShare * F * vis * (the source's radiance seen from the receiver's centre).
+  /// Zero for every patch when no link has a cluster receiver.
+  void gatherClusterReceivers(std::vector<RGB>& perPatch) const;
+  /// Per patch, its share of F * vis over the links of its cluster ancestors, spread as the
+  /// gather spreads them: with its own and its elements' links, the patch's closure (1 in a
+  /// closed scene).
+  std::vector<double> clusterReceiverTransport() const;
+  size_t clusterReceiverLinks() const { return clusterReceiverLinks_; }
   const RayScene& rayScene() const { return *rays_; }
   /// The cluster hierarchy over the patches (empty when the solution has no cluster links).
   const ClusterTree& clusters() const { return clusters_; }
-  /// Whether some link has a cluster as its source.
-  bool clustered() const { return clusterLinks_ > 0; }
+  /// Whether some link has a cluster as its source or receiver.
+  bool clustered() const { return clusterLinks_ + clusterReceiverLinks_ > 0; }
   size_t clusterLinks() const { return clusterLinks_; }
   /// The radiance a link source carries toward the point x: an element's L; a cluster's
   /// radiance seen from x (clusterRadiance).
@@ -96,10 +129,17 @@ public:
   /// gives the magnitude; this gives how the cluster's light is spread over it (a lamp among
   /// ceiling tiles). clusterRadiance if no node faces x.
   RGB clusterRadianceSeen(int c, const Vec3& x, const Vec3& n) const;
+  /// The same seen by cluster r (from its box centre; its projected area toward each node, per
+  /// unit of its area, in place of the receiver's cosine).
+  RGB clusterRadianceSeenByCluster(int c, int r) const;
   /// The largest channel of any patch radiance in cluster c (the refinement oracle's bound).
   double clusterMaxRadiance(int c) const { return clusterLmax_[size_t(c)]; }
-  /// A point to draw a link from (an element's centroid, a cluster's box centre).
+  /// A point to draw a link endpoint at (an element's centroid, a cluster's box centre).
   Vec3 sourceCentroid(int32_t s) const;
+  /// The area of a link endpoint (an element's, or a cluster's patches').
+  double endpointArea(int32_t s) const {
+    return isClusterRef(s) ? clusters_.node(clusterOfRef(s)).area : elements_[size_t(s)].area;
+  }
   const PatchMesh& mesh() const { return *mesh_; }
   int patches() const { return static_cast<int>(mesh_->patches.size()); }
   int patchSourceFace(int patch) const { return mesh_->patches[patch].sourceFace; }
@@ -110,7 +150,17 @@ public:
 private:
   friend class RadiositySolver;
   explicit RadiositySolution(const PatchMesh& mesh);
-  void buildIndex();  ///< sorts the links by receiver (stable) and builds linkOffset_
+  /// Sorts the links by receiver (stable; elements, then clusters) and builds linkOffset_.
+  void buildIndex();
+  /// For each patch, the sum over the links of its cluster ancestors of receiverShare(l, n_p) *
+  /// value(l) (the bins of the per-axis projection, pushed down the tree).
+  template <class Value> void pushToPatches(Value&& value, std::vector<RGB>& perPatch) const;
+  /// A node's (cluster or patch) weight in the spread of a cluster receiver's link: its projected
+  /// area toward the source's centre, times the source's toward it, over the squared distance.
+  double pushWeight(int32_t node, const Link& l) const;
+  /// clusterRadianceSeen's sum, with recv(u) the receiver's factor toward u (unit, from a node
+  /// to x).
+  template <class ReceiverFactor> RGB radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv) const;
   void buildFrames();  ///< the patches' 2D frames for locateLeaf (the patches must exist)
   void pullClusters();  ///< clusterL_ from the patches' L, bottom-up
   /// Each patch's exposure: sum of A F vis over sum of A F over the links its elements receive
@@ -143,6 +193,7 @@ private:
   std::vector<double> clusterLmax_;
   std::vector<double> exposure_;  ///< per patch (empty: all 1)
   size_t clusterLinks_ = 0;    ///< links with a cluster source (counted by buildIndex)
+  size_t clusterReceiverLinks_ = 0;  ///< links with a cluster receiver
 };
 
 /// Inverse of the bilinear map (u,v) -> u(1-v) q1 + uv q2 + (1-u)v q3 (q0 at the origin) at X,

@@ -326,7 +326,6 @@ void leavesToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
 }
 
 void linksToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
-  const auto& el = s.elements();
   const auto& ln = s.links();
   const auto n = static_cast<vtkIdType>(ln.size());
   vtkNew<vtkPoints> pts;
@@ -348,7 +347,7 @@ void linksToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   auto rec = ints(rg::schema::kReceiver, n), src = ints(rg::schema::kSource, n);
   for (vtkIdType i = 0; i < n; ++i) {
     const rg::Link& l = ln[i];
-    const rg::Vec3 a = el.at(l.receiver).poly.centroid(), b = s.solution().sourceCentroid(l.source);
+    const rg::Vec3 a = s.solution().sourceCentroid(l.receiver), b = s.solution().sourceCentroid(l.source);
     pts->SetPoint(2 * i, a.x, a.y, a.z);
     pts->SetPoint(2 * i + 1, b.x, b.y, b.z);
     const vtkIdType ids[2] = {2 * i, 2 * i + 1};
@@ -403,11 +402,17 @@ void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out) {
   vtkCellData* cd = out->GetCellData();
   for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{eid, par, fc, lev, pid, sfc, area, rho, le, L, Lin, B})
     cd->AddArray(a);
+  if (s.solution().clustered())
+  {
+    auto ex = doubles(rg::schema::kExposure, 1, n);
+    for (vtkIdType i = 0; i < n; ++i) ex->SetValue(i, s.solution().exposure(el[i].patch));
+    cd->AddArray(ex);
+  }
   cd->SetNormals(nrm);
 }
 
 void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
-                        std::vector<rg::Element>& elements, std::vector<rg::Link>& links) {
+                        std::vector<rg::Element>& elements, std::vector<rg::Link>& links, std::vector<double>& exposure) {
   if (!h || !lk) throw rg::Error("gather: the element hierarchy and the links are both required");
   requirePolygonsOnly(h, "gather: the element hierarchy");
   const vtkIdType n = h->GetNumberOfCells();
@@ -454,6 +459,10 @@ void polyDataToSolution(vtkPolyData* h, vtkPolyData* lk, rg::PatchMesh& mesh,
   if (vtkDataArray* sf = cellArray(h, rg::schema::kSourceFace, 1, false))
     for (vtkIdType i = 0; i < n; ++i) sourceFace.push_back(static_cast<int>(sf->GetComponent(i, 0)));
   mesh = rg::meshOfElements(elements, sourceFace);
+  exposure.clear();
+  if (vtkDataArray* ex = cellArray(h, rg::schema::kExposure, 1, false))
+    for (vtkIdType i = 0; i < n; ++i)
+      if (elements[size_t(i)].parent < 0) exposure.push_back(ex->GetComponent(i, 0));
 
   if (lk->GetNumberOfCells() != lk->GetNumberOfLines())
     throw rg::Error("gather: the links must be line cells only");

@@ -54,13 +54,15 @@ void leavesToPolyData(const rg::RadiositySolver& s, vtkPolyData* out);
 void linksToPolyData(const rg::RadiositySolver& s, vtkPolyData* out);
 /// Every element (inner ones too) in solver order: cell i = element i, with ElementId, Parent,
 /// FirstChild, Level, PatchId, Normals, Area, Reflectance, Emission, Radiance, Irradiance,
-/// Radiosity cell arrays. Together with the links this is the whole solution.
+/// Radiosity cell arrays, and Exposure (its patch's) when the solution is clustered. Together
+/// with the links this is the whole solution.
 void hierarchyToPolyData(const rg::RadiositySolver& s, vtkPolyData* out);
 
 /// Rebuild the patch mesh (the level-0 elements, in order) and the element / link vectors
 /// that rg::RadiositySolution::restore() takes from the two polydata above.
 void polyDataToSolution(vtkPolyData* hierarchy, vtkPolyData* links, rg::PatchMesh& mesh,
-                        std::vector<rg::Element>& elements, std::vector<rg::Link>& links_out);
+                        std::vector<rg::Element>& elements, std::vector<rg::Link>& links_out,
+                        std::vector<double>& exposure);
 
 // ---- images --------------------------------------------------------------------------------
 /// rg::Image (row 0 = top) -> vtkImageData (row 0 = bottom): point arrays Radiance (3),

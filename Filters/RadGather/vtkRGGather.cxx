@@ -134,9 +134,10 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
       c.solution.reset();
       std::vector<rg::Element> elements;
       std::vector<rg::Link> ls;
-      rgvtk::polyDataToSolution(hierarchy, links, c.mesh, elements, ls);
+      std::vector<double> exposure;
+      rgvtk::polyDataToSolution(hierarchy, links, c.mesh, elements, ls, exposure);
       c.solution = std::make_unique<rg::RadiositySolution>(
-        rg::RadiositySolution::restore(c.mesh, std::move(elements), std::move(ls)));
+        rg::RadiositySolution::restore(c.mesh, std::move(elements), std::move(ls), std::move(exposure)));
       c.hierarchy = hierarchy;
       c.links = links;
       c.hierarchyTime = hierarchy->GetMTime();

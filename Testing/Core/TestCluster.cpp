@@ -141,20 +141,23 @@ TEST(ClusterTree, ProjectedAreaFromAxisSums) {
 }
 
 // The sampled form factors of cluster links are unbiased: in a closed box the closure of every
-// patch (sum of F vis over its links) is 1, so its mean over 600 patches must be within 4
-// standard errors of 1 (the patches' link streams are independent). A form factor off by 2%
-// (e.g. the cluster's area or the 1/pi wrong) fails by far more.
+// patch (sum of F vis over its links, plus its share of its cluster ancestors' links) is 1, so
+// its mean over 600 patches must be within 4 standard errors of 1 (the link streams are
+// independent). A form factor off by 2% (e.g. the cluster's area or the 1/pi wrong) fails by far
+// more, and so does a spread to the receiver cluster's patches that loses or doubles light.
 TEST(Clustering, ClosureInAClosedBoxIsOne) {
   MeshOptions mo;
   mo.maxEdge = 0.1;
   const PatchMesh mesh = meshScene(uniformBox(0.5, 1.0), mo);
   const auto s = solved(mesh, Clustering::On, 1e30);
   ASSERT_GT(s->solution().clusterLinks(), size_t(mesh.patches.size()));
+  ASSERT_GT(s->solution().clusterReceiverLinks(), size_t(0));
   const int n = s->stats().patches;
+  const std::vector<double> fromClusters = s->solution().clusterReceiverTransport();
   double sum = 0, sum2 = 0;
   for (int p = 0; p < n; ++p) {
     auto [b, e] = s->linksOf(p);
-    double c = 0;
+    double c = fromClusters[size_t(p)];
     for (auto* l = b; l != e; ++l) c += l->transport();
     sum += c;
     sum2 += c * c;
@@ -168,16 +171,25 @@ TEST(Clustering, ClosureInAClosedBoxIsOne) {
 
 // A lamp just below the ceiling hides the tiles behind it. Were their area counted in the
 // cluster's mean radiance, the lamp's light would be diluted: without the exposure weights the
-// first bounce (no refinement, one sweep) comes out 11.6% low here (run with updateExposure
-// disabled, when the radiance was seen two levels down). With them it must be within 1.5% of all pairs (measured -0.56%; the rest is the
-// spread of the lamp's form factor over a cluster, which refinement removes).
+// first bounce (no refinement, one sweep) comes out 8.2% low here (run with the solver's
+// exposure left at 1). With them it must be within 3% of all pairs: measured +1.7%, the spread
+// of the lamp's light over the receiver clusters at this coarsest level, which refinement
+// removes. The exposure of the tiles behind the lamp must be under 0.1, the lamp's over 0.95.
 TEST(Clustering, HiddenAreaDoesNotDiluteALamp) {
   const PatchMesh mesh = lampBox(0.1);
   const auto all = solved(mesh, Clustering::Off, 1e30, 1);
   const auto clu = solved(mesh, Clustering::On, 1e30, 1);
   ASSERT_GT(clu->solution().clusterLinks(), size_t(0));
   std::printf("first bounce, clustered / all pairs: %.4f\n", reflectedPower(clu) / reflectedPower(all));
-  EXPECT_NEAR(reflectedPower(clu) / reflectedPower(all), 1.0, 0.015);
+  EXPECT_NEAR(reflectedPower(clu) / reflectedPower(all), 1.0, 0.03);
+  const RadiositySolution& sol = clu->solution();
+  for (int p = 0; p < sol.patches(); ++p) {
+    const Element& e = sol.elements()[size_t(p)];
+    const Vec3 c = e.poly.centroid();
+    const bool behindLamp = e.normal.y < -0.5 && c.y > 0.9995 && std::abs(c.x - 0.5) < 0.1 && std::abs(c.z - 0.5) < 0.1;
+    if (behindLamp) EXPECT_LT(sol.exposure(p), 0.1) << "tile " << p;  // measured <= 0.079 (grazing rays through the 1 mm gap)
+    if (e.Le.maxc() > 0) EXPECT_GT(sol.exposure(p), 0.95) << "lamp " << p;
+  }
 }
 
 // Against all pairs on the Cornell box (1,281 patches) at the default eps: the clustered
