@@ -4,9 +4,12 @@
 // splits of the patch centroids along the longest axis. Each cluster holds a contiguous range
 // of a patch order, so a point can be drawn on a cluster in proportion to area in O(log n).
 //
-// A link may have a cluster as its source (Link::source = clusterRef(c)): it then carries the
-// cluster's area-average radiance with the transport sum_j F(receiver -> patch j) vis of all the
-// cluster's patches, estimated by Monte Carlo (see RadiositySolver::evaluateClusterLink).
+// Either end of a link may be a cluster (Link::source or Link::receiver = clusterRef(c)). A
+// cluster source carries its radiance seen from the receiver with the transport
+// sum_j F(receiver -> patch j) vis of all its patches; a cluster receiver gathers the area average
+// over its patches and spreads it to them (RadiositySolution::gatherClusterReceivers). The form
+// factors are estimated by Monte Carlo (RadiositySolver::evaluateClusterLink); the initial links
+// come from a dual walk of the tree (RadiositySolver::linkPair).
 // The tree is a function of the patches alone (ties broken by patch index), so a saved solution
 // rebuilds it from its mesh.
 #include "geometry/Geometry.h"

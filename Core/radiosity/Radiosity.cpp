@@ -107,8 +107,8 @@ bool boxInFront(const Bounds& box, const Vec3& p0, const Vec3& n) {
 
 constexpr size_t kMaxElements = 20'000'000;
 /// Two endpoints, one of them a cluster, are linked only if the gap between their bounding boxes
-/// is more than this times the larger box diagonal (Barnes-Hut opening, theta = 1); otherwise
-/// the larger one is opened.
+/// is more than this times the larger cluster's box diagonal (Barnes-Hut opening, theta = 1);
+/// otherwise the larger cluster is opened.
 constexpr double kClusterOpening = 1.0;
 /// A cluster link that is partly visible is refined at this times its bound: a cluster's
 /// radiance is averaged with the weights of its patches' exposure to the whole scene, not to
@@ -275,8 +275,11 @@ void RadiositySolver::linkPair(int32_t r, int32_t s, std::vector<Link>& out) con
   }
   if (!mayLink(r, s)) return;
   if (!isClusterRef(r) && !isClusterRef(s)) { out.push_back(Link::candidate(r, s)); return; }
+  // Only a cluster's size counts: an element (a large wall beside small furniture) is left to
+  // the refinement, which splits it where its links carry too much; counting it would open every
+  // cluster near it down to its patches.
   const Bounds br = endpointBox(r), bs = endpointBox(s);
-  const double dr = br.diagonal(), ds = bs.diagonal();
+  const double dr = isClusterRef(r) ? br.diagonal() : 0.0, ds = isClusterRef(s) ? bs.diagonal() : 0.0;
   if (boxGap(br, bs) > kClusterOpening * std::max(dr, ds)) { out.push_back(Link::candidate(r, s)); return; }
   const bool openR = isClusterRef(r) && (dr >= ds || !isClusterRef(s));
   if (openR) {

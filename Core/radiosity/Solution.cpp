@@ -150,10 +150,11 @@ double RadiositySolution::receiverShare(const Link& l, const Vec3& n) const {
 namespace {
 // A cluster receiver's link is spread over its nodes this many levels down (patches met on the
 // way stay), by their point form factors toward the source, and then within each node by
-// orientation (clusterRadianceSeen weighs the source side the same way). Measured on the
-// Cornell box at 1,281 patches, the reflected power against all pairs: spread at the receiver
-// itself -1.33%, four levels down see Clustering.AgreesWithAllPairsOnTheCornellBox.
-constexpr int kPushDepth = 4;
+// orientation (clusterRadianceSeen weighs the source side the same way). The depth hardly moves
+// the power: on the Cornell box at 1,281 patches the reflected power against all pairs was
+// -1.37% spread at the receiver itself, -1.43% four levels down, -1.44% seven (measured before
+// the exposure counts and kPartialClusterRefine); each level doubles the push's cost per link.
+constexpr int kPushDepth = 2;
 }  // namespace
 
 double RadiositySolution::pushWeight(int32_t node, const Link& l) const {
@@ -192,30 +193,11 @@ template <class Value> void RadiositySolution::pushToPatches(Value&& value, std:
   const size_t ne = elements_.size();
   const size_t first = size_t(linkOffset_[ne]);  // the cluster receivers' links follow the elements'
   const size_t m = links_.size() - first;
-  // Pass 1, per link: its value and the sum of its push weights over the receiver's nodes
-  // kPushDepth levels down.
+  // Pass 1, per link: its value (the sum of its push weights, pushNorm_, is geometry: kept by
+  // buildIndex).
   std::vector<RGB> val(m);
-  std::vector<double> norm(m, 0.0);
-  tbb::parallel_for(size_t(0), m, [&](size_t i) {
-    const Link& l = links_[first + i];
-    val[i] = value(l);
-    int32_t stack[kPushDepth + 2];
-    int depth[kPushDepth + 2], top = 0;
-    stack[top] = l.receiver;
-    depth[top++] = 0;
-    double sum = 0;
-    while (top > 0) {
-      --top;
-      const int32_t k = stack[top];
-      const int d = depth[top];
-      if (!isClusterRef(k) || d == kPushDepth) { sum += pushWeight(k, l); continue; }
-      for (int ch : clusters_.node(clusterOfRef(k)).child) {
-        stack[top] = childRef(ch);
-        depth[top++] = d + 1;
-      }
-    }
-    norm[i] = sum;
-  });
+  tbb::parallel_for(size_t(0), m, [&](size_t i) { val[i] = value(links_[first + i]); });
+  const std::vector<double>& norm = pushNorm_;
   // Pass 2, per node that some receiver pushes to (clusters exactly kPushDepth below it, patches
   // at most that far): its fraction of each such link, into per-axis bins (x+, y+, z+, x-, y-,
   // z-) of value * A_R f / P(u) |u_a| for a cluster (spread by orientation below), or straight to
@@ -443,6 +425,29 @@ void RadiositySolution::buildIndex() {
     clusterReceiverLinks_ += l.toCluster();
   }
   for (size_t i = 0; i + 1 < linkOffset_.size(); ++i) linkOffset_[i + 1] += linkOffset_[i];
+  // Per cluster-receiver link, the sum of its push weights over the receiver's nodes
+  // kPushDepth levels down (pushToPatches' normalisation).
+  const size_t first = size_t(linkOffset_[elements_.size()]), m = links_.size() - first;
+  pushNorm_.assign(m, 0.0);
+  tbb::parallel_for(size_t(0), m, [&](size_t i) {
+    const Link& l = links_[first + i];
+    int32_t stack[kPushDepth + 2];
+    int depth[kPushDepth + 2], top = 0;
+    stack[top] = l.receiver;
+    depth[top++] = 0;
+    double sum = 0;
+    while (top > 0) {
+      --top;
+      const int32_t k = stack[top];
+      const int d = depth[top];
+      if (!isClusterRef(k) || d == kPushDepth) { sum += pushWeight(k, l); continue; }
+      for (int ch : clusters_.node(clusterOfRef(k)).child) {
+        stack[top] = childRef(ch);
+        depth[top++] = d + 1;
+      }
+    }
+    pushNorm_[i] = sum;
+  });
 }
 
 RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<Element> el, std::vector<Link> links,

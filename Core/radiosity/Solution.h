@@ -194,6 +194,7 @@ private:
   std::vector<double> exposure_;  ///< per patch (empty: all 1)
   size_t clusterLinks_ = 0;    ///< links with a cluster source (counted by buildIndex)
   size_t clusterReceiverLinks_ = 0;  ///< links with a cluster receiver
+  std::vector<double> pushNorm_;     ///< per cluster-receiver link (buildIndex; pushToPatches)
 };
 
 /// Inverse of the bilinear map (u,v) -> u(1-v) q1 + uv q2 + (1-u)v q3 (q0 at the origin) at X,
