@@ -110,13 +110,6 @@ constexpr size_t kMaxElements = 20'000'000;
 /// is more than this times the larger cluster's box diagonal (Barnes-Hut opening, theta = 1);
 /// otherwise the larger cluster is opened.
 constexpr double kClusterOpening = 1.0;
-/// A cluster link that is partly visible is refined at this times its bound: a cluster's
-/// radiance is averaged with the weights of its patches' exposure to the whole scene, not to
-/// this receiver, so where visibility and radiance vary together over the source (the floor
-/// in a block's shadow, hidden from the receiver too) the link carries the wrong mean. On the
-/// Cornell box at 1,281 patches the reflected power against all pairs was -1.24% at 1, -0.61%
-/// at 4 and -0.31% at 16 (84 k, 94 k and 124 k links).
-constexpr double kPartialClusterRefine = 16;
 } // namespace
 
 RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
@@ -451,7 +444,7 @@ void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, 
   const double Ls = l.fromCluster() ? sol_.clusterMaxRadiance(clusterOfRef(l.source)) : sol_.elements_[size_t(l.source)].L.maxc();
   const double Ar = sol_.endpointArea(l.receiver), As = sol_.endpointArea(l.source);
   const double oracle =
-      kPi * Ls * std::max(l.F, double(l.Fspread)) * Ar * (l.vis < 1 ? kPartialClusterRefine : 1.0);
+      kPi * Ls * std::max(l.F, double(l.Fspread)) * Ar * (l.vis < 1 ? opt_.partialRefine : 1.0);
   if (!(oracle > threshold_)) { keep.push_back(l); return; }
   const bool rOk = l.toCluster() || Ar * 0.25 >= minArea_, sOk = l.fromCluster() || As * 0.25 >= minArea_;
   if (!rOk && !sOk) { keep.push_back(l); return; }

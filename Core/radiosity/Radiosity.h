@@ -44,6 +44,14 @@ struct RadiosityOptions {
   /// patches.
   enum class Clustering { Off, On, Auto } clustering = Clustering::Auto;
   static constexpr int kAutoClusterPatches = 1000;
+  /// A cluster link that is partly visible is refined at this times its bound: a cluster's
+  /// radiance is averaged with the weights of its patches' exposure to the whole scene, not to
+  /// the link's receiver, so where visibility and radiance vary together over the source (the
+  /// floor in a block's shadow, hidden from the receiver too) the link carries the wrong mean.
+  /// Cornell box at 1,281 patches, reflected power against all pairs: -1.24% at 1, -0.61% at 4,
+  /// -0.31% at 16 (84 k, 94 k, 124 k links); RenderPark's office3 at its mapped eps: 119 s,
+  /// 135 s, 204 s on 2 threads.
+  double partialRefine = 16;
   uint64_t seed = 1;
   int threads = 0;         ///< 0: all cores
   /// Progress callback, fraction in [0,1] and a phase name; return false to abort.

@@ -153,7 +153,7 @@ namespace {
 // orientation (clusterRadianceSeen weighs the source side the same way). The depth hardly moves
 // the power: on the Cornell box at 1,281 patches the reflected power against all pairs was
 // -1.37% spread at the receiver itself, -1.43% four levels down, -1.44% seven (measured before
-// the exposure counts and kPartialClusterRefine); each level doubles the push's cost per link.
+// the exposure counts, at --partial-refine 1); each level doubles the push's cost per link.
 constexpr int kPushDepth = 2;
 }  // namespace
 

@@ -129,8 +129,14 @@
         </EnumerationDomain>
         <Documentation>Links may start from clusters of patches (a bounding-volume hierarchy),
         so that linking grows as n log n instead of n squared. Auto: on from 1000 patches.
-        Clustered solutions render with the nee, hemisphere and display estimators.</Documentation>
+        Clustered solutions render with every estimator.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="PartialRefine" label="Partly Visible Cluster Refinement"
+                            command="SetPartialRefine" number_of_elements="1" default_values="16">
+        <DoubleRangeDomain name="range" min="1" max="1e6"/>
+        <Documentation>Clustered solves: a partly visible cluster link is refined at this times
+        its error bound (1: as any link). Higher is more accurate and slower.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MinArea" label="Minimum Element Area" command="SetMinArea"
                             number_of_elements="1" default_values="0.00001">
         <DoubleRangeDomain name="range" min="0" max="0.01"/>

@@ -50,6 +50,7 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
     opt.tolerance = this->Tolerance;
     opt.seed = static_cast<uint64_t>(this->Seed);
     opt.visRays = this->VisRays;
+    opt.partialRefine = this->PartialRefine;
     opt.quadOrder = this->QuadOrder;
     opt.threads = this->Threads;
     rgvtk::Progress progress(this, 0.0, 0.95);
@@ -106,6 +107,7 @@ void vtkRGRadiosity::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Tolerance: " << this->Tolerance << "\n"
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "VisRays: " << this->VisRays << "\n"
+     << indent << "PartialRefine: " << this->PartialRefine << "\n"
      << indent << "QuadOrder: " << this->QuadOrder << "\n"
      << indent << "Threads: " << this->Threads << "\n";
 }

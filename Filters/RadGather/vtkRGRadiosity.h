@@ -85,6 +85,10 @@ public:
 
   ///@{
   /// Shadow rays per link (a k x k stratified pattern), 1..255. Default 16.
+  /// Clustered solves: a partly visible cluster link refines at this times its bound (1 to 1e6;
+  /// default 16; see rg::RadiosityOptions::partialRefine).
+  vtkSetClampMacro(PartialRefine, double, 1.0, 1e6);
+  vtkGetMacro(PartialRefine, double);
   vtkSetClampMacro(VisRays, int, 1, 255);
   vtkGetMacro(VisRays, int);
   ///@}
@@ -113,6 +117,7 @@ protected:
   double Tolerance = 1e-5;
   int Seed = 1;
   int VisRays = 16;
+  double PartialRefine = 16;
   int QuadOrder = 3;
   int Threads = 0;
 

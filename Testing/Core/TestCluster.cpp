@@ -38,8 +38,9 @@ PatchMesh lampBox(double patchSize) {
 }
 
 std::unique_ptr<RadiositySolver> solved(const PatchMesh& mesh, Clustering c, double eps = 2e-4, int maxIterations = 200,
-                                        int threads = 0) {
+                                        int threads = 0, double partialRefine = RadiosityOptions{}.partialRefine) {
   RadiosityOptions o;
+  o.partialRefine = partialRefine;
   o.eps = eps;
   o.clustering = c;
   o.maxIterations = maxIterations;
@@ -193,21 +194,26 @@ TEST(Clustering, HiddenAreaDoesNotDiluteALamp) {
 }
 
 // Against all pairs on the Cornell box (1,281 patches) at the default eps: the clustered
-// solution's reflected power within 0.6% (measured -0.27%; the unclustered solution's own
+// solution's reflected power within 0.6% (measured -0.30%; the unclustered solution's own
 // discretisation error is larger: its total power moves 0.4% from 100 to 50 mm patches), and
-// within 0.4% at eps 2e-5 (measured -0.18%). With the cluster's radiance seen two levels down
-// instead of four the first fails (-1.0%).
+// within 0.4% at eps 2e-5 (measured +0.03%). With --partial-refine 1 the first fails (-1.2%, with
+// 84 k links instead of 124 k): the knob must buy accuracy with links.
 TEST(Clustering, AgreesWithAllPairsOnTheCornellBox) {
   const PatchMesh mesh = cornell(50);
   const auto all = solved(mesh, Clustering::Off);
   const auto clu = solved(mesh, Clustering::On);
   const auto fine = solved(mesh, Clustering::On, 2e-5);
+  const auto loose = solved(mesh, Clustering::On, 2e-4, 200, 0, 1.0);
   const double e1 = reflectedPower(clu) / reflectedPower(all) - 1, e2 = reflectedPower(fine) / reflectedPower(all) - 1;
   std::printf("clustered reflected power vs all pairs: eps 2e-4 %+.3f%%, 2e-5 %+.3f%%; links %d vs %d\n", 100 * e1,
               100 * e2, clu->stats().links, all->stats().links);
   EXPECT_LT(std::abs(e1), 0.006);
   EXPECT_LT(std::abs(e2), 0.004);
   EXPECT_LT(clu->stats().links, all->stats().links / 3);
+  const double e0 = reflectedPower(loose) / reflectedPower(all) - 1;
+  std::printf("--partial-refine 1: %+.3f%%, %d links\n", 100 * e0, loose->stats().links);
+  EXPECT_LT(loose->stats().links, clu->stats().links);
+  EXPECT_GT(std::abs(e0), 2 * std::abs(e1));
 }
 
 // Linking grows as about n log n, not n^2: 3.8 times the patches (50 -> 25 mm on the Cornell
