@@ -1,7 +1,6 @@
 # GoogleTest tests of the Core, in folders that mirror Core's (geometry/, sampling/, scene/,
-# radiosity/, io/), built into one binary, RadGatherCoreTests. Shared by them: TestScenes.h (scene
-# builders, temporary files) and ChiSquare.h (the chi-square harness). TestCluster.cpp and
-# TestGather.cpp (radiosity/ and gather/) are still at this level.
+# radiosity/, gather/, io/), built into one binary, RadGatherCoreTests. Shared by them: TestScenes.h
+# (scene builders, temporary files) and ChiSquare.h (the chi-square harness).
 include(GoogleTest)
 add_executable(RadGatherCoreTests
   geometry/TestGeometry.cpp
@@ -12,9 +11,9 @@ add_executable(RadGatherCoreTests
   scene/TestMgf.cpp
   scene/TestMeshing.cpp
   radiosity/TestRadiosity.cpp
+  radiosity/TestCluster.cpp
+  gather/TestGather.cpp
   io/TestImage.cpp
-  TestGather.cpp
-  TestCluster.cpp
 )
 target_include_directories(RadGatherCoreTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(RadGatherCoreTests PRIVATE RadGatherCore OpenEXR::OpenEXR PNG::PNG

@@ -5,7 +5,7 @@
 // p-value from the regularized upper incomplete gamma function), and reject below a significance
 // level that is Sidak-corrected over the chi-square tests of a file (sidakLevel).
 //
-// Used by sampling/TestSampling.cpp. TestCluster.cpp and TestGather.cpp compare means within k
+// Used by sampling/TestSampling.cpp. radiosity/TestCluster.cpp and gather/TestGather.cpp compare means within k
 // standard errors and have no chi-square test of their own yet; a distribution test there (for
 // example of the cluster or link-importance choice against its pmf) would bin with its own cells
 // and call expectChi2 with the level of its file.
