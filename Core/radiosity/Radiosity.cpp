@@ -201,7 +201,6 @@ Bounds RadiositySolver::endpointBox(int32_t ref) const {
 // of (1 / A_r) sum_i A_i sum_j F(i -> j) over the receiver's patches i (or its one element) and
 // the source's j, and vis = sum G v / sum G as for two elements.
 void RadiositySolver::evaluateClusterLink(Link& l) const {
-  const ClusterTree& tree = sol_.clusters_;
   // A bound from the projected areas seen from the endpoints' centres.
   {
     const Vec3 xc = sol_.sourceCentroid(l.receiver), cc = sol_.sourceCentroid(l.source);
@@ -210,11 +209,10 @@ void RadiositySolver::evaluateClusterLink(Link& l) const {
     double fe = 0;
     if (d2 > 0) {
       const Vec3 w = d / std::sqrt(d2);
-      const double cr = l.toCluster() ? tree.projectedArea(clusterOfRef(l.receiver), w) / sol_.endpointArea(l.receiver)
+      // (An element receiver's cosine itself, not its projected area over its area.)
+      const double cr = l.toCluster() ? sol_.endpointProjectedArea(l.receiver, w) / sol_.endpointArea(l.receiver)
                                       : std::max(0.0, glm::dot(w, sol_.elements_[size_t(l.receiver)].normal));
-      const double ps = l.fromCluster() ? tree.projectedArea(clusterOfRef(l.source), -w)
-                                        : sol_.elements_[size_t(l.source)].area *
-                                              std::max(0.0, -glm::dot(w, sol_.elements_[size_t(l.source)].normal));
+      const double ps = sol_.endpointProjectedArea(l.source, -w);
       fe = cr * ps / (kPi * d2);
     }
     l.Fspread = static_cast<float>(std::min(fe, 1.0));

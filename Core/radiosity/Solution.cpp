@@ -157,33 +157,18 @@ namespace {
 constexpr int kPushDepth = 2;
 }  // namespace
 
+double RadiositySolution::endpointProjectedArea(int32_t s, const Vec3& u) const {
+  if (isClusterRef(s)) return clusters_.projectedArea(clusterOfRef(s), u);
+  const Element& e = elements_[size_t(s)];
+  return e.area * std::max(0.0, glm::dot(e.normal, u));
+}
+
 double RadiositySolution::pushWeight(int32_t node, const Link& l) const {
-  Vec3 c;
-  double P;
-  const Vec3 y = sourceCentroid(l.source);
-  Vec3 u;
-  double d2;
-  if (isClusterRef(node)) {
-    const ClusterNode& nd = clusters_.node(clusterOfRef(node));
-    c = 0.5 * (nd.box.lo + nd.box.hi);
-    const Vec3 d = y - c;
-    d2 = glm::dot(d, d);
-    if (!(d2 > 0)) return 0;
-    u = d / std::sqrt(d2);
-    P = axisProjection(nd.axisArea, u);
-  } else {
-    const Element& e = elements_[size_t(node)];
-    c = e.poly.centroid();
-    const Vec3 d = y - c;
-    d2 = glm::dot(d, d);
-    if (!(d2 > 0)) return 0;
-    u = d / std::sqrt(d2);
-    P = e.area * std::max(0.0, glm::dot(e.normal, u));
-  }
-  const double Q = isClusterRef(l.source) ? axisProjection(clusters_.node(clusterOfRef(l.source)).axisArea, -u)
-                                          : elements_[size_t(l.source)].area *
-                                                std::max(0.0, -glm::dot(elements_[size_t(l.source)].normal, u));
-  return P * Q / d2;
+  const Vec3 d = sourceCentroid(l.source) - sourceCentroid(node);
+  const double d2 = glm::dot(d, d);
+  if (!(d2 > 0)) return 0;
+  const Vec3 u = d / std::sqrt(d2);
+  return endpointProjectedArea(node, u) * endpointProjectedArea(l.source, -u) / d2;
 }
 
 template <class Value> void RadiositySolution::pushToPatches(Value&& value, std::vector<RGB>& perPatch) const {

@@ -136,6 +136,9 @@ public:
   double clusterMaxRadiance(int c) const { return clusterLmax_[size_t(c)]; }
   /// A point to draw a link endpoint at (an element's centroid, a cluster's box centre).
   Vec3 sourceCentroid(int32_t s) const;
+  /// A link endpoint's projected area toward the unit vector u: A max(0, n . u) for an element,
+  /// ClusterTree::projectedArea for a cluster.
+  double endpointProjectedArea(int32_t s, const Vec3& u) const;
   /// The area of a link endpoint (an element's, or a cluster's patches').
   double endpointArea(int32_t s) const {
     return isClusterRef(s) ? clusters_.node(clusterOfRef(s)).area : elements_[size_t(s)].area;
