@@ -2,8 +2,11 @@
 #include "Error.h"
 #include "io/SolutionSchema.h"
 #include "io/VtkXml.h"
+#include "scene/ParseUtil.h"
 
 #include <array>
+#include <cctype>
+#include <cmath>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -123,8 +126,24 @@ std::string attribute(const std::string& tag, const std::string& name) {
 
 struct ArrayData {
   int comps = 1;
+  std::string type;  ///< the DataArray's declared type (Float64, Int32, ...)
   std::vector<double> v;
 };
+
+// The arrays that hold indices, counts or classes: they must be declared with an integer type and
+// hold integers that fit an int32 (the reader casts them to int). Every other array holds reals.
+bool integral(const std::string& name) {
+  for (const char* n : {"connectivity", "offsets", schema::kElementId, schema::kParent, schema::kFirstChild,
+                        schema::kLevel, schema::kPatchId, schema::kSourceFace, schema::kVisClass, schema::kRays,
+                        schema::kReceiver, schema::kSource})
+    if (name == n) return true;
+  return false;
+}
+bool integerType(const std::string& t) {
+  for (const char* n : {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64"})
+    if (t == n) return true;
+  return false;
+}
 
 // Every ascii DataArray of the file, by name (Points, connectivity, offsets and the cell data).
 std::map<std::string, ArrayData> readArrays(const std::string& path) {
@@ -143,25 +162,36 @@ std::map<std::string, ArrayData> readArrays(const std::string& path) {
     const size_t close = text.find("</DataArray>", end);
     if (close == std::string::npos) throw Error(path + ": DataArray without its end tag");
     ArrayData a;
+    const std::string name = attribute(tag, "Name");
+    const std::string what = path + ": DataArray " + detail::squote(name);
     const std::string nc = attribute(tag, "NumberOfComponents");
-    a.comps = nc.empty() ? 1 : std::atoi(nc.c_str());
+    a.comps = nc.empty() ? 1 : (nc.size() <= 2 && std::isdigit(static_cast<unsigned char>(nc[0]))) ? std::atoi(nc.c_str()) : 0;
+    a.type = attribute(tag, "type");
+    const bool wantInt = integral(name);
+    if (wantInt ? !integerType(a.type) : (a.type != "Float32" && a.type != "Float64"))
+      throw Error(what + " has type " + detail::squote(a.type) + "; radgather writes it as " +
+                  (wantInt ? "an integer type" : "Float32 or Float64"));
     const char* p = text.c_str() + end + 1;
     const char* q = text.c_str() + close;
     while (p < q) {
-      char* next = nullptr;
-      errno = 0;
-      const double x = std::strtod(p, &next);
-      if (next == p) {
-        ++p;  // whitespace
+      if (std::isspace(static_cast<unsigned char>(*p))) {
+        ++p;
         continue;
       }
-      if (next > q) break;
+      const char* t = p;
+      while (t < q && !std::isspace(static_cast<unsigned char>(*t))) ++t;
+      char* next = nullptr;
+      const double x = std::strtod(p, &next);  // stops at the token's end: a space or the end tag's '<'
+      if (next != t || !std::isfinite(x))
+        throw Error(what + " holds " + detail::squote(std::string_view(p, size_t(t - p))) + ", which is not a finite number");
+      if (wantInt && !(x == std::floor(x) && x >= -2147483648.0 && x <= 2147483647.0))
+        throw Error(what + " holds " + detail::squote(std::string_view(p, size_t(t - p))) + ", which is not an int32 integer");
       a.v.push_back(x);
-      p = next;
+      p = t;
     }
     if (a.comps < 1 || a.v.size() % size_t(a.comps) != 0)
-      throw Error(path + ": DataArray '" + attribute(tag, "Name") + "' has a partial tuple");
-    out[attribute(tag, "Name")] = std::move(a);
+      throw Error(what + " has a partial tuple");
+    out[name] = std::move(a);
     pos = close;
   }
   return out;

@@ -14,6 +14,7 @@ add_executable(RadGatherCoreTests
   radiosity/TestCluster.cpp
   gather/TestGather.cpp
   io/TestImage.cpp
+  io/TestSolutionFile.cpp
 )
 target_include_directories(RadGatherCoreTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(RadGatherCoreTests PRIVATE RadGatherCore OpenEXR::OpenEXR PNG::PNG
