@@ -93,6 +93,10 @@ void parseMtl(const std::string& file, std::string_view text, MtlSet& set) {
         m.ke = rgbValue(line, kw);
         m.keLine = line;
       }
+    } else if (kw == "mtllib") {
+      fail(file, line, "mtllib inside a material library (an MTL file cannot include another)");
+    } else if (kw == "v" || kw == "f" || kw == "vn" || kw == "vt" || kw == "usemtl" || kw == "o" || kw == "g") {
+      fail(file, line, "OBJ statement " + squote(kw) + " in a material library: is this an OBJ file?");
     }
     // Every other MTL statement (Ns, Ka, Ks, d, Tr, illum, Ni, map_*, ...) is accepted
     // and ignored: RadGather materials are purely diffuse.
@@ -195,6 +199,9 @@ void loadMtllib(const std::string& objFile, int line, std::string_view name, Obj
   fs::path p{std::string(name)};
   if (p.is_relative()) p = fs::path(objFile).parent_path() / p;
   const std::string resolved = p.lexically_normal().string();
+  std::error_code ec;
+  if (fs::equivalent(resolved, objFile, ec))
+    fail(objFile, line, "mtllib " + squote(name) + " names this OBJ file itself, not a material library");
   for (const auto& f : pre.mtlFiles)
     if (f == resolved) return;  // the same library twice: load it once
   const std::string text = readFile(resolved, at(objFile, line), "material library ");

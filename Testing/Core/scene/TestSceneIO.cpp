@@ -391,6 +391,19 @@ TEST(SceneIOErrors, MissingMtl) {
   expectContains(loadError(p), {p + ":2: ", "cannot open material library", "nowhere.mtl"});
 }
 
+// An mtllib that names the OBJ itself, an MTL that includes another, an OBJ given as the MTL.
+TEST(SceneIOErrors, MtllibNamesTheObjOrIncludes) {
+  TempDir d;
+  const std::string self = d.write("self.obj", "mtllib self.obj\n" + kTriangle + "f 1 2 3\n");
+  expectContains(loadError(self), {self + ":1: ", "names this OBJ file itself"});
+  const std::string mtl = d.write("inc.mtl", "newmtl a\nKd 0.5 0.5 0.5\nmtllib inc.mtl\n");
+  const std::string inc = d.write("inc.obj", "mtllib inc.mtl\n" + kTriangle + "usemtl a\nf 1 2 3\n");
+  expectContains(loadError(inc), {mtl + ":3: ", "mtllib inside a material library"});
+  d.write("other.obj", kTriangle + "f 1 2 3\n");
+  const std::string asMtl = d.write("as.obj", "mtllib other.obj\n" + kTriangle + "f 1 2 3\n");
+  expectContains(loadError(asMtl), {"other.obj:1: ", "OBJ statement 'v' in a material library"});
+}
+
 TEST(SceneIOErrors, UnknownMaterial) {
   TempDir d;
   d.write("m.mtl", kMtl);
