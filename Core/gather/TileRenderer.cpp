@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <algorithm>
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -47,6 +48,29 @@ struct PixelStats {
     m2 += delta * (v - mean);
   }
 };
+// A camera inside an object (or behind a wall) sees only the backs of one-sided surfaces, which
+// are black: the render would be a black image without a word. A 32x32 grid of probe rays finds
+// it first; when at least 90% of those that hit anything hit a back side, it is an input error.
+void checkCameraPlacement(const PinholeCamera& cam, const RayScene& rs, const std::vector<Element>& el) {
+  constexpr int kProbe = 32;
+  int hits = 0, backs = 0;
+  for (int j = 0; j < kProbe; ++j)
+    for (int i = 0; i < kProbe; ++i) {
+      const Vec3 d = cam.direction((i + 0.5) * cam.width / kProbe, (j + 0.5) * cam.height / kProbe);
+      const auto h = rs.intersect(cam.eye, d);
+      if (h.prim < 0) continue;
+      ++hits;
+      if (glm::dot(d, el[h.prim].normal) >= 0) ++backs;
+    }
+  if (hits > 0 && backs >= 0.9 * hits) {
+    std::ostringstream m;
+    m << "the camera at (" << cam.eye.x << ", " << cam.eye.y << ", " << cam.eye.z << ") sees the back side of the "
+      << "surfaces in " << backs << " of the " << hits << " probe directions that hit the scene: it is inside an "
+      << "object or behind a wall (surfaces are one-sided and their back sides render black)";
+    throw Error(m.str());
+  }
+}
+
 } // namespace
 
 Image renderTiles(const Gatherer& g, GatherStats& st) {
@@ -61,6 +85,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0};
   const RayScene& rs = kernel.rayScene();
   const auto& el = kernel.elements();
+  checkCameraPlacement(cam, rs, el);
 
   auto renderTile = [&](int tile) {
     const int tx = tile % tilesX, ty = tile / tilesX;

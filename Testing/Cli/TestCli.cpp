@@ -138,6 +138,9 @@ TEST(Cli, RenderBadOptionsFailCleanly) {
       {"render " + scene + out + " --colour rainbow", "colour"},
       {"render " + scene + out + " --camera 0 0 0 0 0 0 0 1 0 40", "camera"},
       {"render " + scene + out + " --camera 0 0 0 0 0 1 0 1 0 180", "field of view"},
+      // Inside the tall block, and behind the back wall: only back sides are seen.
+      {"render " + scene + out + " --camera 185 80 169 0 0 0 0 1 0 40", "inside an object or behind a wall"},
+      {"render " + scene + out + " --camera 278 273 2000 278 273 0 0 1 0 40", "inside an object or behind a wall"},
       {"render " + scene + " --quiet --size 8 8 --out /nonexistent-dir/x.exr", "x.exr"},
   };
   for (const auto& c : cases) {
