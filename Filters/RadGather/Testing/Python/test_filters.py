@@ -384,6 +384,18 @@ def test_errors_leave_empty_output(tmp_path):
     ok, errs, out = failing(m)
     assert ok == 0 and out.GetNumberOfCells() == 0 and errs
 
+    # A material array with the wrong number of tuples or components.
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    for shape, expect in (((3, 3), "tuples"), ((2, 2), "components")):
+        pd = square(2)
+        a = numpy_to_vtk(np.full(shape, 0.5), deep=1)
+        a.SetName("Reflectance")
+        pd.GetCellData().AddArray(a)
+        m = radgather.vtkRGMesher()
+        m.SetInputData(pd)
+        ok, errs, out = failing(m)
+        assert ok == 0 and out.GetNumberOfCells() == 0 and "Reflectance" in " ".join(errs) and expect in " ".join(errs)
+
     pentagon = vtkPolyData()
     pts = vtkPoints()
     for a in range(5):
