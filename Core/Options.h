@@ -60,6 +60,10 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
                       "clustered: a partly visible cluster link refines at this times its bound (1: as any link)", 1,
                       1e6},
            o.partialRefine);
+  using Closure = RadiosityOptions::Closure;
+  v.choice(OptionInfo{"closure", "Closure",
+                      "closure correction: each leaf's gather scaled by its own closure over the hierarchy's (on) or not (off)"},
+           o.closure, std::vector<std::pair<std::string, Closure>>{{"off", Closure::Off}, {"on", Closure::On}});
   v.number(OptionInfo{"tol", "Tolerance", "estimated relative error of the total power left to stop at", 0, 1, true}, o.tolerance);
   v.number(OptionInfo{"seed", "Seed", "random seed (the solve's and the gather's)", 0, 2147483647}, o.seed);
   v.number(OptionInfo{"threads", "Threads", "worker threads (0: all cores)", 0, 1024}, o.threads);

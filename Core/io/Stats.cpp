@@ -44,6 +44,15 @@ std::string summaryText(const SolveReport& r) {
                 (unsigned long long)s.shadowRays,
                 (unsigned long long)s.formFactors);
   o << buf;
+  if (s.closureMax > s.closureMin) {
+    std::snprintf(buf, sizeof buf,
+                  "  closure   the leaves' hierarchical closure is %.4f..%.4f of their own (%s), %.3f s\n",
+                  s.closureMin, s.closureMax,
+                  r.options && r.options->closure == RadiosityOptions::Closure::Off ? "not corrected: --closure off"
+                                                                                     : "corrected",
+                  s.timeClosure);
+    o << buf;
+  }
   std::snprintf(buf, sizeof buf, "  power     emitted %.6g W, total radiant exitance %.6g W%s\n",
                 s.emittedPower, s.totalPower,
                 s.hasEmitter ? "" : "  (no emitter: the solution is black)");
@@ -92,6 +101,9 @@ std::string statsJson(const SolveReport& r) {
                     {"last_relative_change", s.lastRelChange},
                     {"error_estimate", s.errorEstimate},
                     {"extrapolations", s.extrapolations},
+                    {"closure_min", s.closureMin},
+                    {"closure_max", s.closureMax},
+                    {"time_closure_s", s.timeClosure},
                     {"shadow_rays", s.shadowRays},
                     {"form_factors", s.formFactors},
                     {"emitted_power_W", s.emittedPower},
@@ -107,6 +119,7 @@ std::string statsJson(const SolveReport& r) {
                     {"clustering", o.clustering == RadiosityOptions::Clustering::On
                                        ? "on"
                                        : (o.clustering == RadiosityOptions::Clustering::Off ? "off" : "auto")},
+                    {"closure", o.closure == RadiosityOptions::Closure::On ? "on" : "off"},
                     {"min_area_rel", o.minAreaRel},
                     {"vis_rays", o.visRays},  {"quad_order", o.quadOrder},
                     {"tolerance", o.tolerance}, {"max_iterations", o.maxIterations},

@@ -5,6 +5,7 @@
 #include "geometry/RayScene.h"
 #include "radiosity/Shaft.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <algorithm>
@@ -516,21 +517,85 @@ void RadiositySolver::refinePass(bool& changed) {
 }
 
 
-RGB RadiositySolver::pushPull(int e, const RGB& down) {
+RGB RadiositySolver::pushPull(int e, const RGB& down, const RGB& downC) {
   Element& el = sol_.elements_[e];
-  RGB in = down + el.Lin;
+  const RGB linC = linCluster_.empty() ? RGB(0.0) : linCluster_[size_t(e)];
+  const RGB in = down + (el.Lin - linC), inC = downC + linC;
   if (el.isLeaf()) {
-    el.L = el.Le + el.rho * in;
+    const double k = closureScale_.empty() ? 1.0 : closureScale_[size_t(e)];
+    el.L = el.Le + el.rho * (in * k + inC);
     return el.L;
   }
   RGB sum(0.0);
   for (int k = 0; k < 4; ++k) {
     const int c = el.firstChild + k;
-    RGB lc = pushPull(c, in);
+    RGB lc = pushPull(c, in, inC);
     sum += lc * (sol_.elements_[c].area / el.area);
   }
   el.L = sum;
   return sum;
+}
+
+// The closure scale of each leaf: over the element-source links of the leaf and its ancestors,
+// the sum of the form factors evaluated on the leaf itself (same quadrature as its own links,
+// unoccluded) over the sum of the links' own form factors. In a closed scene seen without
+// occlusion the numerator is 1 at every leaf.
+// The sources of those links tile each source patch they come from (refinement splits a link's
+// receiver or its source), and the point form factor is additive over a polygon's pieces, so a
+// patch tiled whole is evaluated once, as a patch: the cost is leaves x source patches, not
+// leaves x links. (A patch tiled only in part, where cluster-receiver links carry the rest, is
+// evaluated piece by piece.)
+void RadiositySolver::computeClosure() {
+  const auto t0 = Clock::now();
+  closureScale_.clear();
+  stats_.closureMin = stats_.closureMax = 1;
+  const auto& el = sol_.elements_;
+  const int ne = static_cast<int>(el.size());
+  std::vector<double> scale(size_t(ne), 1.0), raw(size_t(ne), 1.0);
+  struct Piece {
+    int patch, source;
+  };
+  tbb::enumerable_thread_specific<std::vector<Piece>> scratch;
+  tbb::parallel_for(tbb::blocked_range<int>(0, ne, 64), [&](const tbb::blocked_range<int>& range) {
+    std::vector<Piece>& pieces = scratch.local();
+    for (int e = range.begin(); e < range.end(); ++e) {
+      const Element& leaf = el[size_t(e)];
+      if (!leaf.isLeaf() || leaf.parent < 0) continue;  // a patch's links are its own
+      double hier = 0, own = 0;
+      pieces.clear();
+      for (int a = e; a >= 0; a = el[size_t(a)].parent)
+        for (int i = sol_.linkOffset_[size_t(a)]; i < sol_.linkOffset_[size_t(a) + 1]; ++i) {
+          const Link& l = sol_.links_[size_t(i)];
+          if (l.fromCluster()) continue;
+          hier += l.F;
+          pieces.push_back({el[size_t(l.source)].patch, l.source});
+        }
+      std::sort(pieces.begin(), pieces.end(),
+                [](const Piece& x, const Piece& y) { return x.patch != y.patch ? x.patch < y.patch : x.source < y.source; });
+      for (size_t i = 0; i < pieces.size();) {
+        size_t j = i;
+        double area = 0;
+        for (; j < pieces.size() && pieces[j].patch == pieces[i].patch; ++j) area += el[size_t(pieces[j].source)].area;
+        const Element& patch = el[size_t(pieces[i].patch)];
+        if (std::abs(area - patch.area) <= 1e-9 * patch.area)
+          own += formFactorPolygonPolygon(leaf.poly, patch.poly, opt_.quadOrder);
+        else
+          for (size_t k = i; k < j; ++k) own += formFactorPolygonPolygon(leaf.poly, el[size_t(pieces[k].source)].poly, opt_.quadOrder);
+        i = j;
+      }
+      if (hier > 0 && own > 0) {
+        scale[size_t(e)] = own / hier;
+        raw[size_t(e)] = hier / own;
+      }
+    }
+  });
+  for (int e = 0; e < ne; ++e)
+    if (el[size_t(e)].isLeaf()) {
+      stats_.closureMin = std::min(stats_.closureMin, raw[size_t(e)]);
+      stats_.closureMax = std::max(stats_.closureMax, raw[size_t(e)]);
+    }
+  if (opt_.closure == RadiosityOptions::Closure::On) closureScale_ = std::move(scale);
+  stats_.timeClosure += since(t0);
 }
 
 double RadiositySolver::patchPower() const {
@@ -541,21 +606,29 @@ double RadiositySolver::patchPower() const {
 
 void RadiositySolver::sweep() {
   const int ne = static_cast<int>(sol_.elements_.size());
+  if (!sol_.clustered()) linCluster_.clear();
+  else if (linCluster_.size() != size_t(ne)) linCluster_.assign(size_t(ne), RGB(0.0));
   tbb::parallel_for(0, ne, [&](int e) {
-    RGB g(0.0);
+    RGB g(0.0), gc(0.0);
     const Vec3 centroid = sol_.clustered() ? sol_.elements_[e].poly.centroid() : Vec3(0.0);
     for (int i = sol_.linkOffset_[size_t(e)]; i < sol_.linkOffset_[size_t(e) + 1]; ++i) {
       const Link& l = sol_.links_[i];
-      g += (l.fromCluster() ? sol_.clusterRadianceSeen(clusterOfRef(l.source), centroid, sol_.elements_[e].normal) : sol_.elements_[l.source].L) *
-           l.transport();
+      if (l.fromCluster())
+        gc += sol_.clusterRadianceSeen(clusterOfRef(l.source), centroid, sol_.elements_[e].normal) * l.transport();
+      else
+        g += sol_.elements_[l.source].L * l.transport();
     }
-    sol_.elements_[e].Lin = g;
+    sol_.elements_[e].Lin = g + gc;
+    if (!linCluster_.empty()) linCluster_[size_t(e)] = gc;
   });
   if (sol_.clusterReceiverLinks() > 0) {
     sol_.gatherClusterReceivers(perPatch_);
-    for (int p = 0; p < stats_.patches; ++p) sol_.elements_[size_t(p)].Lin += perPatch_[size_t(p)];
+    for (int p = 0; p < stats_.patches; ++p) {
+      sol_.elements_[size_t(p)].Lin += perPatch_[size_t(p)];
+      linCluster_[size_t(p)] += perPatch_[size_t(p)];
+    }
   }
-  tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0)); });
+  tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0), RGB(0.0)); });
   sol_.pullClusters();
   stats_.totalPower = patchPower();
 }
@@ -571,6 +644,7 @@ void RadiositySolver::sweep() {
 //    a uniform furnace), and the sweeps go on from there.
 void RadiositySolver::solveSystem() {
   sol_.buildIndex();
+  computeClosure();
   if (!exposurePairs_.empty()) {
     // Each patch's exposure: the fraction of the facing shadow-ray pairs with an end on it that
     // were unblocked, over every link evaluated so far (integer counts: the same for any thread

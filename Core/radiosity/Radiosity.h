@@ -52,6 +52,15 @@ struct RadiosityOptions {
   /// -0.31% at 16 (84 k, 94 k, 124 k links); RenderPark's office3 at its mapped eps: 119 s,
   /// 135 s, 204 s on 2 threads.
   double partialRefine = 16;
+  /// Closure correction. A leaf gathers over its own links and its ancestors'; an ancestor's link
+  /// carries the form factor averaged over the ancestor, so the leaf's hierarchical closure (the
+  /// sum of the unoccluded form factors it gathers with) is not the leaf's own, and a closed
+  /// scene's leaves are not bounded by Le/(1 - rho) (a rho = 0.99 furnace gathered to 138.6 for
+  /// an exact 100). On: each leaf's gather over element sources is scaled by its own closure
+  /// (the same links' form factors evaluated on the leaf, unoccluded) over the hierarchical one,
+  /// which makes a closed furnace exact at every leaf and tends to 1 as the hierarchy refines.
+  /// Links from clusters are left as they are.
+  enum class Closure { Off, On } closure = Closure::On;
   uint64_t seed = 1;
   int threads = 0;         ///< 0: all cores
   /// Progress callback, fraction in [0,1] and a phase name; return false to abort.
@@ -76,6 +85,10 @@ struct RadiosityStats {
   /// geometric decay of the changes: change / (1 - q).
   double errorEstimate = 0;
   int extrapolations = 0;  ///< Aitken steps of the slowest mode (reflectance near 1)
+  /// The leaves' hierarchical closure over element sources relative to their own (1: exact),
+  /// its range over the leaves (what the closure correction, if on, divides out).
+  double closureMin = 1, closureMax = 1;
+  double timeClosure = 0;  ///< seconds spent computing the leaves' own closure
   bool converged = false;
   bool hasEmitter = false;
   double timeInitialLinks = 0, timeRefine = 0, timeSolve = 0, timeTotal = 0;
@@ -123,7 +136,10 @@ private:
   Bounds endpointBox(int32_t ref) const;
   void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
   void subdivide(int e);
-  RGB pushPull(int e, const RGB& down);
+  /// Push-pull: `down` is what the ancestors gathered from elements, `downC` from clusters.
+  RGB pushPull(int e, const RGB& down, const RGB& downC);
+  /// Each leaf's closure scale (RadiosityOptions::closure) for the current links.
+  void computeClosure();
   void solveSystem();
   bool report(double f, const char* phase);
   double lastFraction_ = 0;          ///< the last report's, repeated between blocks of work
@@ -137,6 +153,8 @@ private:
   double minArea_ = 0;
   double threshold_ = 0;
   std::vector<RGB> perPatch_;  ///< the sweep's gather over cluster receivers
+  std::vector<RGB> linCluster_;  ///< per element, the part of its Lin from clusters (clustered solves)
+  std::vector<double> closureScale_;  ///< per element (leaves), own closure / hierarchical (empty: 1)
   /// Per patch (clustered solves): facing shadow-ray pairs with an end on it, and those unblocked.
   mutable std::vector<std::atomic<uint64_t>> exposurePairs_, exposureSeen_;
 };

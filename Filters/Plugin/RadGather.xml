@@ -131,6 +131,16 @@
         so that linking grows as n log n instead of n squared. Auto: on from 1000 patches.
         Clustered solutions render with every estimator.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Closure" label="Closure Correction" command="SetClosure"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="On"/>
+        </EnumerationDomain>
+        <Documentation>Each leaf's gather is scaled by its own closure (the form factors of the
+        links it gathers over, evaluated on the leaf) over the hierarchy's, so that a closed
+        furnace is exact at every leaf. Off: classical hierarchical radiosity.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="PartialRefine" label="Partly Visible Cluster Refinement"
                             command="SetPartialRefine" number_of_elements="1" default_values="16">
         <DoubleRangeDomain name="range" min="1" max="1e6"/>

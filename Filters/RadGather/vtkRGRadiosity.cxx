@@ -46,6 +46,7 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
                        ? rg::RadiosityOptions::Clustering::On
                        : (this->Clustering == CLUSTERING_OFF ? rg::RadiosityOptions::Clustering::Off
                                                              : rg::RadiosityOptions::Clustering::Auto);
+    opt.closure = this->Closure == CLOSURE_OFF ? rg::RadiosityOptions::Closure::Off : rg::RadiosityOptions::Closure::On;
     opt.minAreaRel = this->MinArea;
     opt.tolerance = this->Tolerance;
     opt.seed = static_cast<uint64_t>(this->Seed);
@@ -103,6 +104,7 @@ void vtkRGRadiosity::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Eps: " << this->Eps << "\n"
      << indent << "Oracle: " << (this->Oracle == ORACLE_SPREAD ? "spread" : "bfa") << "\n"
      << indent << "Clustering: " << this->Clustering << "\n"
+     << indent << "Closure: " << (this->Closure == CLOSURE_OFF ? "off" : "on") << "\n"
      << indent << "MinArea: " << this->MinArea << "\n"
      << indent << "Tolerance: " << this->Tolerance << "\n"
      << indent << "Seed: " << this->Seed << "\n"

@@ -65,6 +65,19 @@ public:
   vtkGetMacro(Clustering, int);
   ///@}
 
+  enum ClosureMode
+  {
+    CLOSURE_OFF = 0,
+    CLOSURE_ON = 1
+  };
+  /// Closure correction (rg::RadiosityOptions::closure): each leaf's gather over element sources
+  /// is scaled by its own closure over the hierarchy's, so that a closed furnace is exact at
+  /// every leaf. CLOSURE_ON (default) or CLOSURE_OFF (classical hierarchical radiosity).
+  ///@{
+  vtkSetClampMacro(Closure, int, CLOSURE_OFF, CLOSURE_ON);
+  vtkGetMacro(Closure, int);
+  ///@}
+
   ///@{
   /// Smallest element area relative to the total scene area. Default 1e-5.
   vtkSetClampMacro(MinArea, double, 0.0, 1.0);
@@ -113,6 +126,7 @@ protected:
   double Eps = 2e-4;
   int Oracle = ORACLE_BFA;
   int Clustering = CLUSTERING_AUTO;
+  int Closure = CLOSURE_ON;
   double MinArea = 1e-5;
   double Tolerance = 1e-5;
   int Seed = 1;

@@ -12,6 +12,7 @@ add_executable(RadGatherCoreTests
   scene/TestMeshing.cpp
   radiosity/TestRadiosity.cpp
   radiosity/TestCluster.cpp
+  radiosity/TestClosure.cpp
   gather/TestGather.cpp
   io/TestImage.cpp
   io/TestSolutionFile.cpp
