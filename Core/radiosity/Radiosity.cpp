@@ -517,29 +517,47 @@ void RadiositySolver::refinePass(bool& changed) {
 }
 
 
-RGB RadiositySolver::pushPull(int e, const RGB& down, const RGB& downC) {
+RGB RadiositySolver::pushPull(int e, const RGB& down, const RGB& downE, const RGB& downC) {
   Element& el = sol_.elements_[e];
   const RGB linC = linCluster_.empty() ? RGB(0.0) : linCluster_[size_t(e)];
-  const RGB in = down + (el.Lin - linC), inC = downC + linC;
+  const RGB linE = linEmit_.empty() ? RGB(0.0) : linEmit_[size_t(e)];
+  const RGB in = down + (el.Lin - linC - linE), inE = downE + linE, inC = downC + linC;
   if (el.isLeaf()) {
-    const double k = closureScale_.empty() ? 1.0 : closureScale_[size_t(e)];
-    el.L = el.Le + el.rho * (in * k + inC);
+    el.L = el.Le + el.rho * (in * closureScale(e, false) + inE * closureScale(e, true) + inC);
     return el.L;
   }
   RGB sum(0.0);
   for (int k = 0; k < 4; ++k) {
     const int c = el.firstChild + k;
-    RGB lc = pushPull(c, in, inC);
+    RGB lc = pushPull(c, in, inE, inC);
     sum += lc * (sol_.elements_[c].area / el.area);
   }
   el.L = sum;
   return sum;
 }
 
-// The closure scale of each leaf: over the element-source links of the leaf and its ancestors,
-// the sum of the form factors evaluated on the leaf itself (same quadrature as its own links,
-// unoccluded) over the sum of the links' own form factors. In a closed scene seen without
-// occlusion the numerator is 1 at every leaf.
+RGB RadiositySolver::leafGather(int e) const {
+  const auto& el = sol_.elements_;
+  RGB r(0.0), em(0.0), c(0.0);
+  for (int a = e; a >= 0; a = el[size_t(a)].parent) {
+    const RGB lc = linCluster_.empty() ? RGB(0.0) : linCluster_[size_t(a)];
+    const RGB le = linEmit_.empty() ? RGB(0.0) : linEmit_[size_t(a)];
+    r += el[size_t(a)].Lin - lc - le;
+    em += le;
+    c += lc;
+  }
+  return r * closureScale(e, false) + em * closureScale(e, true) + c;
+}
+
+// The closure scale of each leaf. Over the element-source links of the leaf and its ancestors,
+// the leaf's own closure is the sum of their form factors evaluated on the leaf itself (same
+// quadrature as its own links, unoccluded); the hierarchical one is the sum of the links' own
+// form factors. In a closed scene seen without occlusion the own closure is 1 at every leaf.
+// One factor scales all the leaf's element sources, so the sums are weighted by what each source
+// patch brings, its radiance (channels summed) times its visibility over the links to it, from
+// the current solution: where a bright source dominates (a lamp seen edge-on in a corner) its
+// own correction dominates, and in a uniform furnace the factor is the plain closure ratio.
+// (Without any radiance yet, before the first solve, the weights are 1.)
 // The sources of those links tile each source patch they come from (refinement splits a link's
 // receiver or its source), and the point form factor is additive over a polygon's pieces, so a
 // patch tiled whole is evaluated once, as a patch: the cost is leaves x source patches, not
@@ -547,13 +565,17 @@ RGB RadiositySolver::pushPull(int e, const RGB& down, const RGB& downC) {
 // evaluated piece by piece.)
 void RadiositySolver::computeClosure() {
   const auto t0 = Clock::now();
-  closureScale_.clear();
+  closureR_.clear();
+  closureE_.clear();
   stats_.closureMin = stats_.closureMax = 1;
   const auto& el = sol_.elements_;
   const int ne = static_cast<int>(el.size());
-  std::vector<double> scale(size_t(ne), 1.0), raw(size_t(ne), 1.0);
+  bool lit = false;
+  for (int p = 0; p < stats_.patches && !lit; ++p) lit = el[size_t(p)].L.sum() > 0;
+  std::vector<double> scale[2] = {std::vector<double>(size_t(ne), 1.0), std::vector<double>(size_t(ne), 1.0)};
+  std::vector<double> raw(size_t(ne), 1.0);
   struct Piece {
-    int patch, source;
+    int patch, link;
   };
   tbb::enumerable_thread_specific<std::vector<Piece>> scratch;
   tbb::parallel_for(tbb::blocked_range<int>(0, ne, 64), [&](const tbb::blocked_range<int>& range) {
@@ -561,32 +583,48 @@ void RadiositySolver::computeClosure() {
     for (int e = range.begin(); e < range.end(); ++e) {
       const Element& leaf = el[size_t(e)];
       if (!leaf.isLeaf() || leaf.parent < 0) continue;  // a patch's links are its own
-      double hier = 0, own = 0;
       pieces.clear();
       for (int a = e; a >= 0; a = el[size_t(a)].parent)
-        for (int i = sol_.linkOffset_[size_t(a)]; i < sol_.linkOffset_[size_t(a) + 1]; ++i) {
-          const Link& l = sol_.links_[size_t(i)];
-          if (l.fromCluster()) continue;
-          hier += l.F;
-          pieces.push_back({el[size_t(l.source)].patch, l.source});
-        }
+        for (int i = sol_.linkOffset_[size_t(a)]; i < sol_.linkOffset_[size_t(a) + 1]; ++i)
+          if (!sol_.links_[size_t(i)].fromCluster()) pieces.push_back({el[size_t(sol_.links_[size_t(i)].source)].patch, i});
       std::sort(pieces.begin(), pieces.end(),
-                [](const Piece& x, const Piece& y) { return x.patch != y.patch ? x.patch < y.patch : x.source < y.source; });
+                [](const Piece& x, const Piece& y) { return x.patch != y.patch ? x.patch < y.patch : x.link < y.link; });
+      double hier = 0, own = 0, num[2] = {0, 0}, den[2] = {0, 0};  // unweighted; weighted, per group
       for (size_t i = 0; i < pieces.size();) {
         size_t j = i;
-        double area = 0;
-        for (; j < pieces.size() && pieces[j].patch == pieces[i].patch; ++j) area += el[size_t(pieces[j].source)].area;
+        double area = 0, f = 0, fv = 0;
+        for (; j < pieces.size() && pieces[j].patch == pieces[i].patch; ++j) {
+          const Link& l = sol_.links_[size_t(pieces[j].link)];
+          area += el[size_t(l.source)].area;
+          f += l.F;
+          fv += l.transport();
+        }
         const Element& patch = el[size_t(pieces[i].patch)];
-        if (std::abs(area - patch.area) <= 1e-9 * patch.area)
-          own += formFactorPolygonPolygon(leaf.poly, patch.poly, opt_.quadOrder);
-        else
-          for (size_t k = i; k < j; ++k) own += formFactorPolygonPolygon(leaf.poly, el[size_t(pieces[k].source)].poly, opt_.quadOrder);
+        const int g = patch.Le.maxc() > 0;  // the group: emitting sources or the others
+        hier += f;
+        if (std::abs(area - patch.area) <= 1e-9 * patch.area) {
+          const double o = formFactorPolygonPolygon(leaf.poly, patch.poly, opt_.quadOrder);
+          const double w = lit ? patch.L.sum() : 1.0;
+          own += o;
+          if (f > 0) {
+            num[g] += w * o * (fv / f);
+            den[g] += w * fv;
+          }
+        } else {
+          for (size_t k = i; k < j; ++k) {
+            const Link& l = sol_.links_[size_t(pieces[k].link)];
+            const double o = formFactorPolygonPolygon(leaf.poly, el[size_t(l.source)].poly, opt_.quadOrder);
+            const double w = lit ? el[size_t(l.source)].L.sum() : 1.0;
+            own += o;
+            num[g] += w * o * double(l.vis);
+            den[g] += w * l.transport();
+          }
+        }
         i = j;
       }
-      if (hier > 0 && own > 0) {
-        scale[size_t(e)] = own / hier;
-        raw[size_t(e)] = hier / own;
-      }
+      if (hier > 0 && own > 0) raw[size_t(e)] = hier / own;
+      for (int g = 0; g < 2; ++g)
+        if (den[g] > 0 && num[g] > 0) scale[g][size_t(e)] = num[g] / den[g];
     }
   });
   for (int e = 0; e < ne; ++e)
@@ -594,7 +632,10 @@ void RadiositySolver::computeClosure() {
       stats_.closureMin = std::min(stats_.closureMin, raw[size_t(e)]);
       stats_.closureMax = std::max(stats_.closureMax, raw[size_t(e)]);
     }
-  if (opt_.closure == RadiosityOptions::Closure::On) closureScale_ = std::move(scale);
+  if (opt_.closure == RadiosityOptions::Closure::On) {
+    closureR_ = std::move(scale[0]);
+    closureE_ = std::move(scale[1]);
+  }
   stats_.timeClosure += since(t0);
 }
 
@@ -608,18 +649,23 @@ void RadiositySolver::sweep() {
   const int ne = static_cast<int>(sol_.elements_.size());
   if (!sol_.clustered()) linCluster_.clear();
   else if (linCluster_.size() != size_t(ne)) linCluster_.assign(size_t(ne), RGB(0.0));
+  if (closureE_.empty()) linEmit_.clear();  // (only the emitters' scale needs the split)
+  else if (linEmit_.size() != size_t(ne)) linEmit_.assign(size_t(ne), RGB(0.0));
   tbb::parallel_for(0, ne, [&](int e) {
-    RGB g(0.0), gc(0.0);
+    RGB g(0.0), ge(0.0), gc(0.0);
     const Vec3 centroid = sol_.clustered() ? sol_.elements_[e].poly.centroid() : Vec3(0.0);
     for (int i = sol_.linkOffset_[size_t(e)]; i < sol_.linkOffset_[size_t(e) + 1]; ++i) {
       const Link& l = sol_.links_[i];
-      if (l.fromCluster())
+      if (l.fromCluster()) {
         gc += sol_.clusterRadianceSeen(clusterOfRef(l.source), centroid, sol_.elements_[e].normal) * l.transport();
-      else
-        g += sol_.elements_[l.source].L * l.transport();
+      } else {
+        const Element& src = sol_.elements_[l.source];
+        (src.Le.maxc() > 0 ? ge : g) += src.L * l.transport();
+      }
     }
-    sol_.elements_[e].Lin = g + gc;
+    sol_.elements_[e].Lin = g + ge + gc;
     if (!linCluster_.empty()) linCluster_[size_t(e)] = gc;
+    if (!linEmit_.empty()) linEmit_[size_t(e)] = ge;
   });
   if (sol_.clusterReceiverLinks() > 0) {
     sol_.gatherClusterReceivers(perPatch_);
@@ -628,7 +674,7 @@ void RadiositySolver::sweep() {
       linCluster_[size_t(p)] += perPatch_[size_t(p)];
     }
   }
-  tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0), RGB(0.0)); });
+  tbb::parallel_for(0, stats_.patches, [&](int p) { pushPull(p, RGB(0.0), RGB(0.0), RGB(0.0)); });
   sol_.pullClusters();
   stats_.totalPower = patchPower();
 }
@@ -716,6 +762,13 @@ void RadiositySolver::solve() {
       stats_.timeRefine += since(t);
       stats_.refinePasses++;
       if (!changed) break;
+      t = Clock::now();
+      solveSystem();
+      stats_.timeSolve += since(t);
+    }
+    if (opt_.closure == RadiosityOptions::Closure::On) {
+      // The closure weights came from the radiance before the last solve: once more with the
+      // converged one (the sweeps start from it, so this takes few).
       t = Clock::now();
       solveSystem();
       stats_.timeSolve += since(t);

@@ -115,6 +115,15 @@ public:
   const PatchMesh& mesh() const { return mesh_; }
   int patchSourceFace(int patch) const { return mesh_.patches[patch].sourceFace; }
 
+  /// Leaf e's closure scales (RadiosityOptions::closure), for its gather from non-emitting and
+  /// from emitting element sources, pushed down from its ancestors and its own (1 when off).
+  double closureScale(int e, bool emitters) const {
+    const auto& k = emitters ? closureE_ : closureR_;
+    return k.empty() ? 1.0 : k[size_t(e)];
+  }
+  /// What leaf e gathers in the last sweep, with the closure scales applied: its ancestors' and
+  /// its own Lin, so that L = Le + rho * leafGather(e) (for tests of the push-pull identity).
+  RGB leafGather(int e) const;
   /// One gather + push-pull sweep over the current links (exposed for tests).
   void sweep();              ///< one Jacobi gather + push-pull; updates stats_.totalPower
   double patchPower() const;  ///< sum over patches of pi L A (channels summed)
@@ -136,8 +145,9 @@ private:
   Bounds endpointBox(int32_t ref) const;
   void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
   void subdivide(int e);
-  /// Push-pull: `down` is what the ancestors gathered from elements, `downC` from clusters.
-  RGB pushPull(int e, const RGB& down, const RGB& downC);
+  /// Push-pull: what the ancestors gathered from non-emitting elements (`down`), emitting ones
+  /// (`downE`) and clusters (`downC`).
+  RGB pushPull(int e, const RGB& down, const RGB& downE, const RGB& downC);
   /// Each leaf's closure scale (RadiosityOptions::closure) for the current links.
   void computeClosure();
   void solveSystem();
@@ -154,7 +164,10 @@ private:
   double threshold_ = 0;
   std::vector<RGB> perPatch_;  ///< the sweep's gather over cluster receivers
   std::vector<RGB> linCluster_;  ///< per element, the part of its Lin from clusters (clustered solves)
-  std::vector<double> closureScale_;  ///< per element (leaves), own closure / hierarchical (empty: 1)
+  std::vector<RGB> linEmit_;     ///< per element, the part of its Lin from emitting elements
+  /// Per element (leaves): own closure over hierarchical, for non-emitting and emitting element
+  /// sources (empty: 1).
+  std::vector<double> closureR_, closureE_;
   /// Per patch (clustered solves): facing shadow-ray pairs with an end on it, and those unblocked.
   mutable std::vector<std::atomic<uint64_t>> exposurePairs_, exposureSeen_;
 };

@@ -13,6 +13,7 @@ add_executable(RadGatherCoreTests
   radiosity/TestRadiosity.cpp
   radiosity/TestCluster.cpp
   radiosity/TestClosure.cpp
+  radiosity/TestLights.cpp
   gather/TestGather.cpp
   io/TestImage.cpp
   io/TestSolutionFile.cpp

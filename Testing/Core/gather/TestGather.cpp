@@ -9,7 +9,10 @@
 #include "gather/Estimator.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <tuple>
 
@@ -379,6 +382,53 @@ TEST(Gather, FurnaceAtAnyScaleAndPosition) {
         ASSERT_NEAR(img.rgb[i], expect, tol) << e << " scale " << scale << " value " << i;
       }
     }
+  }
+}
+
+// The Cornell box scaled by 1e-3 and 1e4 and moved 1e5 away renders the unit-scale image (same
+// seed): every threshold is relative to the scene's size, so the random decisions are the same
+// and the images agree to rounding, except where a float comparison flips a link's class (at
+// 1e-3, 2 of 22 k links; measured rel. RMSE 1.7e-5 there, 8e-7 at 1e4). The bound: far below
+// the images' own noise (a tenth of the median pixel's), which a size-dependent threshold that
+// changed the solution would not meet.
+TEST(Gather, CornellBoxAtAnyScaleAndPosition) {
+  const Scene base = loadScene(RG_DATA_DIR "/cornell_box.obj");
+  auto render = [&](double k, Vec3 shift, double& noise) {
+    Scene sc = base;
+    for (Vec3& v : sc.vertices) v = v * k + shift;
+    sc.camera->eye = sc.camera->eye * k + shift;
+    sc.camera->target = sc.camera->target * k + shift;
+    const PatchMesh mesh = meshScene(sc);
+    RadiositySolver s(mesh, RadiosityOptions());
+    s.solve();
+    GatherOptions g;
+    g.camera = *sc.camera;
+    g.width = g.height = 48;
+    g.spp = 4;
+    Gatherer gg(s, g);
+    const Image img = gg.render();
+    // The noise: the median per-pixel standard error over the mean (the lamp's edge pixels have
+    // huge ones, which a mean would let dominate).
+    std::vector<float> se = img.stdErr;
+    std::nth_element(se.begin(), se.begin() + se.size() / 2, se.end());
+    double m = 0;
+    for (float v : img.rgb) m += v;
+    noise = se[se.size() / 2] / (m / img.rgb.size());
+    return img;
+  };
+  double noise = 0, n2 = 0;
+  const Image unit = render(1.0, Vec3(0.0), noise);
+  ASSERT_GT(noise, 0.0);
+  for (auto [k, shift] : {std::pair{1e-3, Vec3(0.0)}, std::pair{1e4, Vec3(0.0)}, std::pair{1.0, Vec3(1e5, -1e5, 1e5)}}) {
+    const Image img = render(k, shift, n2);
+    double d2 = 0, m = 0;
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+      d2 += double(img.rgb[i] - unit.rgb[i]) * (img.rgb[i] - unit.rgb[i]);
+      m += unit.rgb[i];
+    }
+    const double rel = std::sqrt(d2 / img.rgb.size()) / (m / img.rgb.size());
+    if (getenv("RG_VERBOSE")) printf("scale %g shift %g: rel RMSE %.3g (noise %.3g)\n", k, shift.x, rel, noise);
+    EXPECT_LT(rel, 0.1 * noise) << "scale " << k << " shift " << shift.x;
   }
 }
 

@@ -207,8 +207,8 @@ TEST(Radiosity, ConvergenceAndEnergyBalance) {
   RGB absorbed(0.0), emitted(0.0);
   for (size_t e = 0; e < el.size(); ++e) {
     if (!el[e].isLeaf()) continue;
-    RGB in(0.0);
-    for (int p = static_cast<int>(e); p >= 0; p = el[p].parent) in += el[p].Lin;
+    // The leaf's Lin and its ancestors', with the closure scales (leafGather sums them).
+    const RGB in = fine.leafGather(static_cast<int>(e));
     // Push-pull identity at a leaf: L = Le + rho * (gathered irradiance / pi), exactly.
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(el[e].L[c], el[e].Le[c] + el[e].rho[c] * in[c], 1e-12);
     absorbed += (RGB(1.0) - el[e].rho) * in * (kPi * el[e].area);
@@ -222,9 +222,9 @@ TEST(Radiosity, ConvergenceAndEnergyBalance) {
   RadiositySolver coarse(mesh, loose);
   coarse.solve();
   const double Pf = fine.stats().totalPower, Pc = coarse.stats().totalPower;
-  EXPECT_LE(Pc, Pf * (1 + 1e-9));
   // Different refinement (the coarse solution refines with less converged brightness) adds
-  // a discretisation difference; allow the closure error on top.
+  // a discretisation difference, of either sign (each hierarchy's leaves are closure-corrected
+  // on their own); allow the closure error on top.
   EXPECT_NEAR(Pc, Pf, Pf * (1e-3 * 0.7 / 0.3 + 5e-3));
 }
 
@@ -333,8 +333,11 @@ TEST(Radiosity, SliversAndTinyPatchesStayFinite) {
       ASSERT_GE(el[e].L[c], 0.0) << e;
     }
     if (!el[e].isLeaf()) continue;
-    RGB in(0.0);
-    for (int p = static_cast<int>(e); p >= 0; p = el[p].parent) in += el[p].Lin;
+    for (bool emitters : {false, true}) {
+      const double k = s.closureScale(static_cast<int>(e), emitters);
+      ASSERT_TRUE(std::isfinite(k) && k > 0) << e;
+    }
+    const RGB in = s.leafGather(static_cast<int>(e));
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(el[e].L[c], el[e].Le[c] + el[e].rho[c] * in[c], 1e-9 * (1 + el[e].L[c]));
     total += el[e].L.r * el[e].area;
