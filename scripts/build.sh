@@ -10,5 +10,5 @@ if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >"$build.cmake.log" 2>&1 || {
     cat "$build.cmake.log" >&2; exit 1; }
 fi
-# Two cores: two compile jobs.
-cmake --build "$build" -j 2
+# Two cores: two compile jobs (CMAKE_BUILD_PARALLEL_LEVEL overrides).
+cmake --build "$build" -j "${CMAKE_BUILD_PARALLEL_LEVEL:-2}"

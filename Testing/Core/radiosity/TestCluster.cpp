@@ -254,9 +254,20 @@ TEST(Clustering, SolutionFileRoundTrip) {
     const Link& l = r.links()[i];
     ASSERT_EQ(l.source, s->links()[i].source);
     if (!l.fromCluster()) continue;
-    const Element& e = r.elements()[size_t(l.receiver)];
-    const RGB a = r.clusterRadianceSeen(clusterOfRef(l.source), e.poly.centroid(), e.normal);
-    const RGB b = s->solution().clusterRadianceSeen(clusterOfRef(l.source), e.poly.centroid(), e.normal);
+    // Seen from the receiver: an element's centroid along its normal, or, for a cluster
+    // receiver (no element: its index is a cluster reference), its box's centre along +z.
+    Vec3 x, n;
+    if (l.toCluster()) {
+      const Bounds& box = r.clusters().node(clusterOfRef(l.receiver)).box;
+      x = 0.5 * (box.lo + box.hi);
+      n = Vec3(0, 0, 1);
+    } else {
+      const Element& e = r.elements()[size_t(l.receiver)];
+      x = e.poly.centroid();
+      n = e.normal;
+    }
+    const RGB a = r.clusterRadianceSeen(clusterOfRef(l.source), x, n);
+    const RGB b = s->solution().clusterRadianceSeen(clusterOfRef(l.source), x, n);
     for (int c = 0; c < 3; ++c) ASSERT_EQ(a[c], b[c]);
     ++checked;
   }
