@@ -68,6 +68,111 @@ std::uint8_t toByte(double linear) {
   return static_cast<std::uint8_t>(std::min(255.0, std::floor(s + 0.5)));
 }
 
+/// Largest ratio of the pixel data an EXR header declares (counted as three HALF channels,
+/// the least that holds R, G and B) to the file's size. Deflate, the strongest of the
+/// compressions RadGather writes, stays below ~1032:1; a tiny file declaring a huge image is
+/// corrupt, and reading it would allocate for the declared size before failing.
+constexpr std::int64_t kMaxExrRatio = 2048;
+
+/// Checks the headers of an EXR file before OpenEXR reads them, as OpenEXR 3.1 allocates what
+/// a header declares (an attribute of any size, a preview's pixels, the chunk tables and line
+/// buffers of the data window) before it can find the file too short, and reads a typed
+/// attribute by its type whatever size it declares. So each attribute must be as OpenEXR will
+/// read it: a known fixed-size type with its exact size, a channel list whose entries fill its
+/// declared size, a string vector or preview whose contents fill it, any other attribute within
+/// the file; and the data window of the first part must be non-empty, at most kMaxPixels and
+/// plausible for the file's size (kMaxExrRatio). Throws rg::Error (input) saying which.
+void precheckExr(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;  // OpenEXR reports it
+  std::vector<unsigned char> head;
+  unsigned char buf[1 << 16];
+  size_t n;
+  // The headers come first; 16 MiB of attributes is far beyond any real file's.
+  while (head.size() < (16u << 20) && (n = std::fread(buf, 1, sizeof buf, f)) > 0) head.insert(head.end(), buf, buf + n);
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  std::fclose(f);
+  auto bad = [&](const std::string& why) { throw Error("readExr " + quoted(path) + ": corrupt file: " + why); };
+  auto i32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 3; k >= 0; --k) v = (v << 8) | head[at + size_t(k)];
+    return std::int32_t(v);
+  };
+  if (head.size() < 8 || i32(0) != 20000630) return;  // not EXR: OpenEXR reports it
+  const bool multipart = (i32(4) & 0x1000) != 0;
+  size_t pos = 8;
+  auto cstring = [&](size_t& at, size_t end, const char* what) {
+    const size_t start = at;
+    while (at < end && head[at] != 0) ++at;
+    if (at >= end) bad(std::string("header ends inside ") + what);
+    return std::string(reinterpret_cast<const char*>(head.data() + start), at++ - start);
+  };
+  static const std::pair<const char*, int> kFixed[] = {
+      {"box2i", 16}, {"box2f", 16}, {"int", 4}, {"float", 4}, {"double", 8}, {"v2i", 8}, {"v2f", 8},
+      {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"compression", 1}, {"lineOrder", 1},
+      {"envmap", 1}, {"deepImageState", 1}, {"chromaticities", 32}, {"tiledesc", 9}, {"m33f", 36},
+      {"m44f", 64}, {"m33d", 72}, {"m44d", 128}, {"keycode", 28}, {"timecode", 8}, {"rational", 8}};
+  bool first = true, window = false;
+  std::int64_t w = 0, h = 0;
+  while (true) {  // the headers: one, or for a multi-part file, each up to an empty one
+    if (pos >= head.size()) bad("header not terminated");
+    if (head[pos] == 0) {
+      if (first) bad("empty header");
+      break;  // an empty header: the end of a multi-part file's headers
+    }
+    while (true) {  // the attributes of one header, up to its terminating 0
+      if (pos >= head.size()) bad("header not terminated");
+      if (head[pos] == 0) {
+        ++pos;
+        break;
+      }
+      const std::string name = cstring(pos, head.size(), "an attribute name");
+      const std::string type = cstring(pos, head.size(), "an attribute type");
+      if (pos + 4 > head.size()) bad("header ends inside attribute '" + name + "'");
+      const std::int64_t bytes = i32(pos);
+      pos += 4;
+      const std::string what = "attribute '" + name + "' (" + type + ", " + std::to_string(bytes) + " bytes)";
+      if (bytes < 0 || bytes > std::int64_t(head.size() - pos)) bad(what + " is longer than the rest of the file");
+      const size_t end = pos + size_t(bytes);
+      for (const auto& [t, len] : kFixed)
+        if (type == t && bytes != len) bad(what + ": a " + type + " has " + std::to_string(len) + " bytes");
+      size_t at = pos;
+      if (type == "chlist") {  // entries: name, type, pLinear + 3 reserved, x and y sampling; then 0
+        while (at < end && head[at] != 0) {
+          cstring(at, end, "a channel name");
+          at += 16;
+        }
+        if (at + 1 != end) bad(what + ": its channels do not fill it");
+      } else if (type == "stringvector") {  // entries: length, characters
+        while (at < end) {
+          if (end - at < 4 || i32(at) < 0 || std::int64_t(i32(at)) > std::int64_t(end - at - 4))
+            bad(what + ": its strings do not fill it");
+          at += 4 + size_t(i32(at));
+        }
+      } else if (type == "preview") {  // width, height, then 4 bytes per pixel
+        if (bytes < 8 || std::int64_t(std::uint32_t(i32(pos))) * std::uint32_t(i32(pos + 4)) * 4 != bytes - 8)
+          bad(what + ": its pixels do not fill it");
+      }
+      if (first && name == "dataWindow" && type == "box2i") {
+        w = std::int64_t(i32(pos + 8)) - i32(pos) + 1;
+        h = std::int64_t(i32(pos + 12)) - i32(pos + 4) + 1;
+        window = true;
+      }
+      pos = end;
+    }
+    if (!multipart) break;
+    first = false;
+  }
+  if (!window) return;  // OpenEXR reports the missing attribute
+  if (w <= 0 || h <= 0) throw Error("readExr " + quoted(path) + ": empty data window");
+  if (w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)
+    throw Error("readExr " + quoted(path) + ": image too large (" + std::to_string(w) + "x" + std::to_string(h) + ")");
+  if (6 * w * h > kMaxExrRatio * std::int64_t(size))
+    bad("its header declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels, too many for a file of " +
+        std::to_string(size) + " bytes");
+}
+
 } // namespace
 
 Image::Image(int w, int h) {
@@ -130,6 +235,7 @@ void writeExr(const std::string& path, const Image& img) {
 }
 
 Image readExr(const std::string& path) {
+  precheckExr(path);
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& header = file.header();

@@ -46,7 +46,9 @@ void writeExr(const std::string& path, const Image& img);
 /// Reads an OpenEXR file (any data window origin; row 0 = top = lowest y). R, G, B are
 /// required; StdError.R/G/B and Samples are optional (0 when absent). HALF/UINT channels are
 /// converted to float. Missing R/G/B, subsampled channels, an unreadable/corrupt file, zero
-/// or absurd size (more than 2^28 pixels) -> rg::Error.
+/// or absurd size (more than 2^28 pixels, or more than the file could hold: a header attribute
+/// longer than the file, or 2048 times the file's size in pixel data as three HALF channels)
+/// -> rg::Error, before anything is allocated for the declared size.
 Image readExr(const std::string& path);
 
 /// Writes an 8-bit RGB sRGB PNG preview of img.rgb: each channel is scaled by 2^exposure,

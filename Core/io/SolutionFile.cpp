@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cerrno>
+#include <climits>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -182,6 +184,22 @@ const ArrayData& need(const std::map<std::string, ArrayData>& m, const std::stri
   return a;
 }
 
+// Value i of an integer array (stored as doubles): it must be an integer in [lo, hi].
+long long integer(const std::string& path, const char* name, const std::vector<double>& v, size_t i,
+                  long long lo, long long hi) {
+  const double x = v[i];
+  if (!(x >= double(lo) && x <= double(hi) && x == std::floor(x))) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    throw Error(path + ": array '" + name + "' value " + std::to_string(i) + " is " + buf +
+                ", not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<long long>(x);
+}
+int intValue(const std::string& path, const char* name, const std::vector<double>& v, size_t i) {
+  return int(integer(path, name, v, i, INT_MIN, INT_MAX));
+}
+
 } // namespace
 
 void writeSolution(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& camera) {
@@ -229,6 +247,8 @@ LoadedSolution readSolution(const std::string& path) {
     if (a == std::string::npos) throw Error(path + ": no " + block + " block");
     const size_t s = vtm.rfind("<DataSet", a);
     const size_t e = vtm.find('>', a);
+    if (s == std::string::npos || e == std::string::npos)
+      throw Error(path + ": the " + std::string(block) + " block is not in a complete <DataSet ...> tag");
     const std::string f = attribute(vtm.substr(s, e - s), "file");
     if (f.empty()) throw Error(path + ": the " + std::string(block) + " block names no file");
     return (fs::path(path).parent_path() / f).string();
@@ -254,21 +274,21 @@ LoadedSolution readSolution(const std::string& path) {
   std::vector<int> sourceFace(n);
   size_t start = 0;
   for (size_t i = 0; i < n; ++i) {
-    const size_t stop = size_t(off.v[i]);
+    const size_t stop = size_t(integer(hp, "offsets", off.v, i, 0, (long long)conn.v.size()));
     if (stop < start || stop > conn.v.size() || stop - start < 3 || stop - start > 4)
       throw Error(hp + ": cell " + std::to_string(i) + " is not a triangle or quad");
     Element& e = el[i];
     e.poly.n = int(stop - start);
     for (int k = 0; k < e.poly.n; ++k) {
-      const size_t v = size_t(conn.v[start + size_t(k)]);
+      const size_t v = size_t(integer(hp, "connectivity", conn.v, start + size_t(k), 0, LLONG_MAX / 2));
       if (v >= pts.v.size() / 3) throw Error(hp + ": cell " + std::to_string(i) + " names a missing point");
       e.poly.v[k] = Vec3(pts.v[3 * v], pts.v[3 * v + 1], pts.v[3 * v + 2]);
     }
     start = stop;
-    e.parent = int(par[i]);
-    e.firstChild = int(fc[i]);
-    e.level = int(lev[i]);
-    e.patch = int(pid[i]);
+    e.parent = intValue(hp, schema::kParent, par, i);
+    e.firstChild = intValue(hp, schema::kFirstChild, fc, i);
+    e.level = intValue(hp, schema::kLevel, lev, i);
+    e.patch = intValue(hp, schema::kPatchId, pid, i);
     e.normal = Vec3(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
     e.area = area[i];
     for (int c = 0; c < 3; ++c) {
@@ -277,7 +297,7 @@ LoadedSolution readSolution(const std::string& path) {
       e.L[c] = L[3 * i + c];
       e.Lin[c] = Lin[3 * i + c];
     }
-    sourceFace[i] = int(sf[i]);
+    sourceFace[i] = intValue(hp, schema::kSourceFace, sf, i);
   }
   const auto K = readArrays(lp);
   const size_t m = get(K, lp, schema::kFormFactor, 1).v.size();
@@ -291,14 +311,14 @@ LoadedSolution readSolution(const std::string& path) {
   std::vector<Link> links(m);
   for (size_t i = 0; i < m; ++i) {
     Link& l = links[i];
-    l.receiver = int32_t(rec[i]);
-    l.source = int32_t(src[i]);
+    l.receiver = intValue(lp, schema::kReceiver, rec, i);
+    l.source = intValue(lp, schema::kSource, src, i);
     l.F = F[i];
     l.Fspread = float(spread[i]);
     l.vis = float(vis[i]);
     if (!(cls[i] >= 0 && cls[i] <= 2)) throw Error(lp + ": link " + std::to_string(i) + " has a bad VisClass");
     l.cls = VisClass(int(cls[i]));
-    l.rays = uint8_t(rays[i]);
+    l.rays = uint8_t(integer(lp, schema::kRays, rays, i, 0, 255));
   }
   LoadedSolution out;
   if (H.count(schema::kCameraEye) && H.count(schema::kCameraTarget) && H.count(schema::kCameraUp) && H.count(schema::kCameraFovY)) {

@@ -444,7 +444,7 @@ RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<
   for (int i = 0; i < n; ++i) {
     const Element& e = el[i];
     if ((i < P) != (e.parent < 0)) throw Error("restore: element " + std::to_string(i) + " has a wrong parent");
-    if (e.parent >= n || (e.firstChild >= 0 && (e.firstChild + 3 >= n || e.firstChild <= i)) ||
+    if (e.parent >= n || (e.firstChild >= 0 && (e.firstChild > n - 4 || e.firstChild <= i)) ||
         e.patch < 0 || e.patch >= P)
       throw Error("restore: element " + std::to_string(i) + " has out-of-range indices");
     if (e.poly.n != 3 && e.poly.n != 4) throw Error("restore: element " + std::to_string(i) + " is not a triangle or quad");

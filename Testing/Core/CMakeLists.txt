@@ -14,11 +14,14 @@ add_executable(RadGatherCoreTests
   radiosity/TestCluster.cpp
   gather/TestGather.cpp
   io/TestImage.cpp
+  TestFuzzRegressions.cpp
 )
-target_include_directories(RadGatherCoreTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(RadGatherCoreTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/Testing/Fuzz)  # FuzzInput.h, for TestFuzzRegressions.cpp
 target_link_libraries(RadGatherCoreTests PRIVATE RadGatherCore OpenEXR::OpenEXR PNG::PNG
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(RadGatherCoreTests PRIVATE
   RG_DATA_DIR="${PROJECT_SOURCE_DIR}/Data"
-  RG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/Testing/Data")
+  RG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/Testing/Data"
+  RG_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/Testing/Fuzz/corpus")
 gtest_discover_tests(RadGatherCoreTests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
