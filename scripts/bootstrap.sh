@@ -2,6 +2,8 @@
 # Idempotent set-up of every RadGather dependency from Debian 12 packages.
 # Safe to call on every build: it returns at once when everything is present.
 # libllvm19 is for the study only: Mitsuba 3's llvm_ad_rgb variant loads it (scripts/study.sh).
+# clang, libclang-rt-14-dev (libFuzzer and the sanitizer runtimes) and llvm (llvm-symbolizer, for
+# the sanitizers' stacks) are for scripts/fuzz.sh.
 set -euo pipefail
 
 PKGS=(
@@ -18,6 +20,7 @@ PKGS=(
   python3-pooch python3-typing-extensions
   xvfb xauth x11-utils
   libllvm19
+  clang libclang-rt-14-dev llvm
 )
 
 missing=()

@@ -6,7 +6,10 @@
 # wrappers over the Core tested here) and the benchmarks. Not run: the tests that need Mitsuba,
 # pyvista or ParaView's Python (Study.*, Python.StudyMetrics, Readme.examples: no code of ours
 # runs in them, or only the normal build/); Python.VtpReadback runs, as it drives the instrumented
-# radgather. Extra arguments go to ctest.
+# radgather. Not run either, for time: the slowest Core tests, each an agreement of estimators in
+# expectation that takes 3.5 to 7.5 minutes under ASan (GatherImages.*, 5 tests, and
+# Clustering.AgreesWithAllPairsOnTheCornellBox); the rest of their files (gather/TestGather.cpp,
+# radiosity/TestCluster.cpp) runs. Extra arguments go to ctest.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 src="$(dirname "$here")"
@@ -30,4 +33,4 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsa
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 cd "$build"
 ctest --output-on-failure -j "${CMAKE_BUILD_PARALLEL_LEVEL:-2}" \
-  -E '^(Study\.|Python\.StudyMetrics$|Readme\.examples$)' "$@"
+  -E '^(Study\.|Python\.StudyMetrics$|Readme\.examples$|GatherImages\.|Clustering\.AgreesWithAllPairsOnTheCornellBox$)' "$@"

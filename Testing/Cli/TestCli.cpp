@@ -177,6 +177,31 @@ TEST(Cli, RenderIsDeterministicAcrossThreads) {
   EXPECT_NE(a, c);
 }
 
+// The solve's outputs too: the same seed gives byte-identical elements, hierarchy and links .vtp
+// files with 1 and 2 threads, and another seed different links (their visibility rays).
+TEST(Cli, SolveIsDeterministicAcrossThreads) {
+  auto slurp = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  };
+  struct Files { std::string elements, hierarchy, links; };
+  auto solve = [&](int threads, int seed) {
+    const std::string stem = rgtest::tempPath("detsolve_" + std::to_string(threads) + "_" + std::to_string(seed));
+    CliRun r = run("solve " RG_DATA_DIR "/cornell_box.obj --quiet --threads " +
+                   std::to_string(threads) + " --seed " + std::to_string(seed) + " --out " + stem +
+                   "_el.vtp --solution " + stem + ".vtm");
+    EXPECT_EQ(r.code, 0) << r.out;
+    return Files{slurp(stem + "_el.vtp"), slurp(stem + "_hierarchy.vtp"), slurp(stem + "_links.vtp")};
+  };
+  const Files a = solve(1, 5), b = solve(2, 5), c = solve(2, 6);
+  ASSERT_GT(a.elements.size(), 1000u);
+  ASSERT_GT(a.links.size(), 1000u);
+  EXPECT_TRUE(a.elements == b.elements) << "elements .vtp differ between 1 and 2 threads";
+  EXPECT_TRUE(a.hierarchy == b.hierarchy) << "hierarchy .vtp differ between 1 and 2 threads";
+  EXPECT_TRUE(a.links == b.links) << "links .vtp differ between 1 and 2 threads";
+  EXPECT_FALSE(a.links == c.links) << "another seed gave the same links";
+}
+
 // SIGINT and SIGTERM stop a long render at its next progress report: a message, no output
 // file, and the shell's status for the signal (128 + signal number).
 TEST(Cli, SignalAbortsCleanly) {

@@ -2,9 +2,10 @@
 (an empty environment but PATH=/usr/bin:/bin and HOME, so no pyenv python and no PYTHONPATH
 leak in), from a temporary working directory that links to the checkout's build/, Data/,
 Filters/, scripts/, ..., so that the outputs land there (the scripts find their checkout through
-their own path, which is the link). Two blocks are not run here:
-`bash scripts/test.sh` is what runs this test, and the full `bash scripts/study.sh` (30 minutes)
-is covered by its quick mode (Study.Quick). The `python` block must be the code that
+their own path, which is the link). Four blocks are not run here:
+`bash scripts/test.sh` is what runs this test, the full `bash scripts/study.sh` (30 minutes)
+is covered by its quick mode (Study.Quick), and `bash scripts/sanitize.sh` and
+`bash scripts/fuzz.sh --ci` (their own builds) run in scripts/test.sh after ctest. The `python` block must be the code that
 Python.pyvista runs (Filters/Python/examples/pyvista_cornell.py, between its README marks)."""
 import os
 import re
@@ -13,7 +14,9 @@ import subprocess
 import pytest
 
 SRC = os.path.abspath(os.environ.get("RG_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")))
-NOT_RUN = {"bash scripts/test.sh": "runs this test", "bash scripts/study.sh": "Study.Quick runs its quick mode"}
+NOT_RUN = {"bash scripts/test.sh": "runs this test", "bash scripts/study.sh": "Study.Quick runs its quick mode",
+           "bash scripts/sanitize.sh": "scripts/test.sh runs it after ctest",
+           "bash scripts/fuzz.sh --ci": "scripts/test.sh runs it after ctest"}
 
 
 def blocks(lang):
