@@ -32,6 +32,9 @@ const Regression kRegressions[] = {
     // A 321-byte EXR whose channel list (chlist) is shorter than it declares: OpenEXR read on
     // from inside it and took "ox2i" as the 1.7 GB size of an attribute, and allocated it.
     {"exr", "regress-attribute-longer-than-file.exr", "corrupt file: attribute 'channels' (chlist, 160 bytes): its channels do not fill it"},
+    // A preview attribute whose width x height x 4 overflowed readExr's own header check (UBSan:
+    // signed overflow; the fuzz run replays it under UBSan).
+    {"exr", "regress-preview-size-overflow.exr", "its pixels do not fill it"},
     // A 493-byte EXR declaring 10000x10000 pixels: readExr allocated the 2.8 GB image first.
     {"exr", "regress-data-window-too-large-for-file.exr", "too many for a file of 493 bytes"},
 };
