@@ -151,8 +151,9 @@ void precheckExr(const std::string& path) {
           at += 4 + size_t(i32(at));
         }
       } else if (type == "preview") {  // width, height, then 4 bytes per pixel
+        if (bytes < 8) bad(what + ": its pixels do not fill it");
         const std::uint64_t pw = std::uint32_t(i32(pos)), ph = std::uint32_t(i32(pos + 4));
-        if (bytes < 8 || (pw != 0 && ph > std::uint64_t(bytes - 8) / 4 / pw) || 4 * pw * ph != std::uint64_t(bytes - 8))
+        if ((pw != 0 && ph > std::uint64_t(bytes - 8) / 4 / pw) || 4 * pw * ph != std::uint64_t(bytes - 8))
           bad(what + ": its pixels do not fill it");
       }
       if (first && name == "dataWindow" && type == "box2i") {

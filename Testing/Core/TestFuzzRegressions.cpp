@@ -35,6 +35,9 @@ const Regression kRegressions[] = {
     // A preview attribute whose width x height x 4 overflowed readExr's own header check (UBSan:
     // signed overflow; the fuzz run replays it under UBSan).
     {"exr", "regress-preview-size-overflow.exr", "its pixels do not fill it"},
+    // A preview attribute of fewer than 8 bytes at the end of the file: that check read its
+    // width and height past the end (ASan; replayed by the fuzz run).
+    {"exr", "regress-preview-shorter-than-8-bytes.exr", "its pixels do not fill it"},
     // A 493-byte EXR declaring 10000x10000 pixels: readExr allocated the 2.8 GB image first.
     {"exr", "regress-data-window-too-large-for-file.exr", "too many for a file of 493 bytes"},
 };
