@@ -64,6 +64,10 @@ std::string readFile(const std::string& path, const std::string& context, const 
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw Error(context + "cannot open " + what + squotePath(path) + ": is a directory", ErrorKind::IO);
+  // A device or a pipe (an include of /dev/zero, say) would be read forever or block.
+  const auto st = fs::status(path, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+    throw Error(context + "cannot open " + what + squotePath(path) + ": not a regular file", ErrorKind::IO);
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) {

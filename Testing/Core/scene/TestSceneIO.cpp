@@ -399,6 +399,9 @@ TEST(SceneIOErrors, MtllibNamesTheObjOrIncludes) {
   const std::string mtl = d.write("inc.mtl", "newmtl a\nKd 0.5 0.5 0.5\nmtllib inc.mtl\n");
   const std::string inc = d.write("inc.obj", "mtllib inc.mtl\n" + kTriangle + "usemtl a\nf 1 2 3\n");
   expectContains(loadError(inc), {mtl + ":3: ", "mtllib inside a material library"});
+  // A device as the library (it would be read forever): refused before reading.
+  const std::string dev = d.write("dev.obj", "mtllib /dev/zero\n" + kTriangle + "f 1 2 3\n");
+  expectContains(loadError(dev), {dev + ":1: ", "/dev/zero", "not a regular file"});
   d.write("other.obj", kTriangle + "f 1 2 3\n");
   const std::string asMtl = d.write("as.obj", "mtllib other.obj\n" + kTriangle + "f 1 2 3\n");
   expectContains(loadError(asMtl), {"other.obj:1: ", "OBJ statement 'v' in a material library"});
