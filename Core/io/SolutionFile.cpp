@@ -110,6 +110,10 @@ void writeLinks(const std::string& path, const RadiositySolution& s) {
 // ---- reading (our own ascii files) ---------------------------------------------------------------
 
 std::string slurp(const std::string& path) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))  // a device or a pipe: read forever or block
+    throw Error("cannot read '" + path + "': not a regular file", ErrorKind::IO);
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error("cannot read '" + path + "'", ErrorKind::IO);
   std::stringstream ss;

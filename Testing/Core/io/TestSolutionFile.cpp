@@ -131,6 +131,17 @@ TEST_F(SolutionFileErrors, MissingOrWrongSizedArrays) {
   // One link's source more than there are links.
   EXPECT_CONTAINS(readBack("m3", hierarchy_, replaceAfter(links_, "Name=\"Source\"", ">", "> 3 ")),
                   "'Source' has the wrong size");
+  // A device as the solution or as one of its files (it would be read forever).
+  for (const std::string& vtm : {std::string("/dev/zero"), dir_.path() + "/dev.vtm"}) {
+    if (vtm != "/dev/zero")
+      spit(vtm, replaceAfter(slurp(dir_.path() + "/good.vtm"), "", "good_links.vtp", "/dev/zero"));
+    try {
+      readSolution(vtm);
+      ADD_FAILURE() << "read " << vtm;
+    } catch (const Error& err) {
+      EXPECT_CONTAINS(std::string(err.what()), "not a regular file");
+    }
+  }
   // The multiblock file names a block whose file is missing.
   spit(dir_.path() + "/nolinks.vtm", replaceAfter(slurp(dir_.path() + "/good.vtm"), "", "good_links.vtp", "gone.vtp"));
   try {
