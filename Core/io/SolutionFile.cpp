@@ -109,17 +109,8 @@ void writeLinks(const std::string& path, const RadiositySolution& s) {
 
 // ---- reading (our own ascii files) ---------------------------------------------------------------
 
-std::string slurp(const std::string& path) {
-  std::error_code ec;
-  const auto st = fs::status(path, ec);
-  if (!ec && fs::exists(st) && !fs::is_regular_file(st))  // a device or a pipe: read forever or block
-    throw Error("cannot read '" + path + "': not a regular file", ErrorKind::IO);
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot read '" + path + "'", ErrorKind::IO);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+// The scene reader's file reading (a missing file, a directory, a device or a pipe is an I/O error).
+std::string slurp(const std::string& path) { return detail::readFile(path, "", ""); }
 
 std::string attribute(const std::string& tag, const std::string& name) {
   const std::string key = " " + name + "=\"";
