@@ -39,13 +39,8 @@ using namespace cie;
 /// luminous efficacy of Radiance (WHTEFFICACY), which its MGF translator mgf2rad uses.
 constexpr double kWhiteEfficacy = 179.0;
 constexpr int kMaxIncludeDepth = 64;
-/// A bound on the output, so that a file including another many times over (legal, and
-/// exponential when nested) fails with a message instead of exhausting memory.
-constexpr size_t kMaxFaces = 10000000;
 /// Largest repeat count (xf -i) and number of instances of an array (xf -a).
 constexpr long kMaxRepeat = 1000000;
-/// Entities read in all (arrays and includes read some many times): a bound on the time.
-constexpr size_t kMaxEntities = 50000000;
 
 /// Largest reflectance channel: RadGather needs reflectances below 1.
 constexpr double kMaxReflectance = 0.999;
@@ -182,7 +177,7 @@ void axes(const Vec3& w, Vec3& u, Vec3& v) {
 
 class MgfReader {
 public:
-  MgfReader(Scene& scene, int segments) : scene_(scene), segments_(segments) {}
+  MgfReader(Scene& scene, int segments, const MgfLimits& limits) : scene_(scene), segments_(segments), limits_(limits) {}
 
   void readTop(const std::string& path) {
     const std::string text = readFile(path, "", "");
@@ -194,6 +189,9 @@ public:
 private:
   Scene& scene_;
   const int segments_;
+  /// Bounds on the output (a file including another many times over, legal and exponential when
+  /// nested, fails with a message instead of exhausting memory) and on the entities read (time).
+  const MgfLimits limits_;
   Contexts<Colour> colours_;
   Contexts<Material> materials_;
   Contexts<Vertex> vertices_;
@@ -289,8 +287,9 @@ private:
       const std::string_view raw = ents[e].text;
       file_ = file;
       line_ = ents[e].line;
-      if (++entitiesRead_ > kMaxEntities)
-        error("more than " + std::to_string(kMaxEntities) + " entities read (arrays or includes repeat too much)");
+      if (++entitiesRead_ > limits_.maxEntities)
+        error("more than " + std::to_string(limits_.maxEntities) +
+              " entities read (arrays or includes repeat too much)");
       if (top_) topLine_ = line_;
       const size_t s = raw.find_first_not_of(" \t\r\v\f");
       if (raw[s] == '#') {  // comment, possibly the RadGather camera
@@ -685,8 +684,10 @@ private:
     const Xform& x = xf_.back().current;
     const int material = sceneMaterial();
     const int base = static_cast<int>(scene_.vertices.size());
-    if (scene_.faces.size() + m.faces.size() > kMaxFaces || scene_.vertices.size() + m.points.size() > size_t(INT_MAX))
-      error("the scene has more than " + std::to_string(kMaxFaces) + " faces or " + std::to_string(INT_MAX) + " vertices");
+    if (scene_.faces.size() + m.faces.size() > limits_.maxFaces ||
+        scene_.vertices.size() + m.points.size() > size_t(INT_MAX))
+      error("the scene has more than " + std::to_string(limits_.maxFaces) + " faces or " + std::to_string(INT_MAX) +
+            " vertices");
     for (const Vec3& p : m.points) {
       const Vec3 w = x.point(p);
       if (!(maxAbs(w) <= kMaxCoordinate))
@@ -851,13 +852,13 @@ private:
 
 }  // namespace
 
-Scene loadMgf(const std::string& path, int circleSegments) {
+Scene loadMgf(const std::string& path, int circleSegments, const MgfLimits& limits) {
   if (circleSegments < 4 || circleSegments > 4096 || circleSegments % 2)
     throw Error("loadMgf: the number of circle segments must be even and in [4, 4096], got " +
                 std::to_string(circleSegments));
   Scene scene;
   scene.source = path;
-  MgfReader reader(scene, circleSegments);
+  MgfReader reader(scene, circleSegments, limits);
   try {
     reader.readTop(path);
   } catch (const IncludedError& e) {

@@ -81,6 +81,18 @@ Scene loadObj(const std::string& path);
 /// Segments around a full circle when loadMgf tessellates MGF's curved primitives.
 constexpr int kMgfCircleSegments = 32;
 
+/// loadMgf's bounds on the work a file can ask for: nested arrays (xf -a) and includes repeat
+/// what they contain multiplicatively, so a 2 KB file can ask for billions of entities. Each bound
+/// is an input error naming it. The defaults allow any real scene (a furnished building is a few
+/// million entities); at them, a 100-byte file of three nested 1000-instance arrays fails after
+/// about 20 s and 1.4 GB (the faces bound) in a Release build on a slow 2-core machine, where
+/// entities are read at ~3 M/s. The fuzz target lowers them, so that each input takes well
+/// under a second.
+struct MgfLimits {
+  size_t maxFaces = 10000000;     ///< faces in the scene
+  size_t maxEntities = 50000000;  ///< entities read in all, counting each repetition
+};
+
 /// Load an MGF 2.0 scene (Greg Ward's Materials and Geometry Format, the format of the classic
 /// radiosity test scenes and of RenderPark), with the files it includes. Lengths are taken as
 /// they are (MGF's unit is the metre). MGF has no camera; the OBJ reader's
@@ -139,10 +151,10 @@ constexpr int kMgfCircleSegments = 32;
 /// ending with the include chain, e.g. "b.mgf:3: unknown vertex 'v9' (included from a.mgf:7)":
 /// unknown vertices, colours or materials, malformed or non-finite numbers, values
 /// outside their ranges, faces with fewer than 3 vertices, degenerate primitives, include
-/// cycles, missing files, transforms left open at the end of a file, more than 10 million faces
-/// or 50 million entities read (arrays and includes can repeat a file exponentially); and, as
+/// cycles, missing files, transforms left open at the end of a file, more faces or entities read
+/// than `limits` allow (arrays and includes can repeat a file exponentially); and, as
 /// loadObj, an empty scene.
-Scene loadMgf(const std::string& path, int circleSegments = kMgfCircleSegments);
+Scene loadMgf(const std::string& path, int circleSegments = kMgfCircleSegments, const MgfLimits& limits = {});
 
 /// Load a scene in the format its extension names (case-insensitive). Formats: .obj (loadObj),
 /// .mgf (loadMgf).

@@ -521,6 +521,39 @@ TEST(MgfErrors, IncludeChain) {
   }
 }
 
+// Nested arrays multiply: three nested "xf -a 1000" around one face ask for 1e9 faces and 2e9
+// entity reads from a 100-byte file. Each bound of MgfLimits stops it with an input error at the
+// line where it is passed (small bounds here, so that the test is quick under the sanitizers too).
+TEST(MgfErrors, RepetitionIsBounded) {
+  TempDir dir;
+  const std::string path = dir.write("bomb.mgf",
+                                     "v a =\n\tp 0 0 0\nv b =\n\tp 1 0 0\nv c =\n\tp 0 1 0\n"
+                                     "xf -a 1000\nxf -a 1000\nxf -a 1000\nf a b c\nxf\nxf\nxf\n");
+  auto errorOf = [&](const rg::MgfLimits& limits) -> std::string {
+    try {
+      rg::loadMgf(path, rg::kMgfCircleSegments, limits);
+    } catch (const rg::Error& e) {
+      EXPECT_EQ(e.kind(), rg::ErrorKind::Input);
+      return e.what();
+    }
+    return "no error";
+  };
+  rg::MgfLimits faces;
+  faces.maxFaces = 5000;
+  EXPECT_EQ(errorOf(faces), path + ":10: the scene has more than 5000 faces or 2147483647 vertices");
+  rg::MgfLimits entities;
+  entities.maxEntities = 5000;
+  EXPECT_EQ(errorOf(entities), path + ":11: more than 5000 entities read (arrays or includes repeat too much)");
+  // Within the bounds the same file reads: 10 x 10 x 10 instances are 1000 faces.
+  rg::MgfLimits enough;
+  enough.maxFaces = 1000;
+  enough.maxEntities = 4000;
+  const rg::Scene s = rg::loadMgf(dir.write("small.mgf", "v a =\n\tp 0 0 0\nv b =\n\tp 1 0 0\nv c =\n\tp 0 1 0\n"
+                                                          "xf -a 10\nxf -a 10\nxf -a 10\nf a b c\nxf\nxf\nxf\n"),
+                                  rg::kMgfCircleSegments, enough);
+  EXPECT_EQ(s.faces.size(), 1000u);
+}
+
 // Unknown entities are skipped with a warning naming file:line (RenderPark's hospital has a bare
 // "0 0 0" where "p 0 0 0" was meant; mgflib and RenderPark skip it too), and the rest is read.
 TEST(MgfErrors, UnknownEntitiesAreSkippedWithAWarning) {
