@@ -47,16 +47,7 @@ int clipToUpperHalfSpace(const Vec3& x, const Vec3& t, const Vec3& b, const Vec3
 // exact for the rounded vertices, so results keep a relative error ~eps r/a (see Sampling.cpp).
 
 double triangleSolidAngle(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
-  Vec3 ra = a - x, rb = b - x, rc = c - x;
-  double la = glm::length(ra), lb = glm::length(rb), lc = glm::length(rc);
-  if (!(la > 0.0 && lb > 0.0 && lc > 0.0)) return 0.0;
-  // det(ra, rb, rc) = ra . ((b - a) x (c - a)): the edge vectors carry the triangle's size
-  // exactly, where ra x rb of two long, nearly parallel vectors would cancel.
-  double det = glm::dot(ra, glm::cross(b - a, c - a));
-  if (det == 0.0) return 0.0;
-  double den = la * lb * lc + glm::dot(ra, rb) * lc + glm::dot(ra, rc) * lb + glm::dot(rb, rc) * la;
-  double omega = 2.0 * std::atan2(std::fabs(det), den);
-  return std::isfinite(omega) ? omega : 0.0;
+  return triangleSolidAngleIn<double>(x, a, b, c);
 }
 
 // =============================================================================================

@@ -4,6 +4,8 @@
 // the point-to-polygon form factor. The form factors and method D use them without the samplers.
 #include "geometry/Geometry.h"
 
+#include <cmath>
+
 namespace rg {
 
 /// Solid angle subtended at x by the triangle abc, in [0, 2pi], by Van Oosterom & Strackee
@@ -12,6 +14,25 @@ namespace rg {
 /// (a - x).((b - a) x (c - a)), which stays accurate for small or distant triangles.
 /// Returns 0 for degenerate input or x in the triangle's plane; never NaN for finite input.
 double triangleSolidAngle(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// triangleSolidAngle in the scalar type S, on points given in S: the library uses double
+/// (S = double is triangleSolidAngle itself). The float version exists so that a test can show
+/// what float would cost: a triangle of size a at distance r keeps a relative accuracy ~eps r/a,
+/// 6e-4 in float at r/a = 1e4, where double keeps 1e-12.
+template <class S>
+S triangleSolidAngleIn(const glm::vec<3, S>& x, const glm::vec<3, S>& a, const glm::vec<3, S>& b,
+                       const glm::vec<3, S>& c) {
+  const glm::vec<3, S> ra = a - x, rb = b - x, rc = c - x;
+  const S la = glm::length(ra), lb = glm::length(rb), lc = glm::length(rc);
+  if (!(la > S(0) && lb > S(0) && lc > S(0))) return S(0);
+  // det(ra, rb, rc) = ra . ((b - a) x (c - a)): the edge vectors carry the triangle's size
+  // exactly, where ra x rb of two long, nearly parallel vectors would cancel.
+  const S det = glm::dot(ra, glm::cross(b - a, c - a));
+  if (det == S(0)) return S(0);
+  const S den = la * lb * lc + glm::dot(ra, rb) * lc + glm::dot(ra, rc) * lb + glm::dot(rb, rc) * la;
+  const S omega = S(2) * std::atan2(std::fabs(det), den);
+  return std::isfinite(omega) ? omega : S(0);
+}
 
 /// Projected solid angle of polygon p seen from x with unit normal n: the integral over p's
 /// solid angle of max(cos(theta_x), 0), which equals pi * F(dA_x -> p) for unoccluded p.

@@ -470,7 +470,6 @@ void RadiositySolver::refinePass(bool& changed) {
   keep.reserve(sol_.links_.size());
   std::vector<Link> work = std::move(sol_.links_);
   sol_.links_.clear();
-  size_t created = 0;
   while (!work.empty()) {
     std::vector<Link> pending;
     for (const Link& l : work) {
@@ -507,7 +506,6 @@ void RadiositySolver::refinePass(bool& changed) {
         pending.push_back(c);
       }
     }
-    created += pending.size();
     evaluate(pending);
     work = std::move(pending);
     if (!report(0.5 + 0.5 * std::min(1.0, double(keep.size()) / (keep.size() + work.size() + 1)), "refine"))

@@ -14,6 +14,7 @@ add_executable(RadGatherCoreTests
   radiosity/TestCluster.cpp
   radiosity/TestClosure.cpp
   radiosity/TestLights.cpp
+  radiosity/TestContact.cpp
   gather/TestGather.cpp
   io/TestImage.cpp
   io/TestSolutionFile.cpp

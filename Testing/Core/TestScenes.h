@@ -51,6 +51,41 @@ inline rg::Scene uniformBox(double rho, double le, double size = 1.0, rg::Vec3 o
   return closedBox(size, o, mats, s);
 }
 
+/// Axis-aligned box [lo, hi] with its six faces facing outwards, all of material `mat`.
+inline void addBox(rg::Scene& s, rg::Vec3 lo, rg::Vec3 hi, int mat) {
+  using rg::Vec3;
+  auto P = [&](int i, int j, int k) { return Vec3(i ? hi.x : lo.x, j ? hi.y : lo.y, k ? hi.z : lo.z); };
+  const Vec3 c = 0.5 * (lo + hi), e = hi - lo;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      Vec3 out = c;  // a point outside the face, for addQuad's orientation
+      out[axis] += (side ? 1.0 : -1.0) * e[axis];
+      Vec3 q[4];
+      for (int k = 0; k < 4; ++k) {
+        int idx[3];
+        idx[axis] = side;
+        idx[(axis + 1) % 3] = (k == 1 || k == 2);
+        idx[(axis + 2) % 3] = (k >= 2);
+        q[k] = P(idx[0], idx[1], idx[2]);
+      }
+      addQuad(s, q[0], q[1], q[2], q[3], mat, &out);
+    }
+}
+
+/// Near-coincident surfaces in a closed box [o, o + size]^3, all of one material (reflectance
+/// rho, emission le): a slab 1e-4 size thick, and two plates 0.05 size thick stacked 1e-4 size
+/// apart, so that the upper face of the lower plate and the lower face of the upper plate face
+/// each other across a 1e-4 gap. The gap's faces span x, z in [0.55, 0.85] x [0.2, 0.8] (size),
+/// at y = 0.25 and 0.2501; the slab spans [0.15, 0.45] x [0.2, 0.8] at y in [0.3, 0.3001].
+inline rg::Scene nearCoincidentBox(double rho, double le, double size = 1.0, rg::Vec3 o = rg::Vec3(0.0)) {
+  rg::Scene s = uniformBox(rho, le, size, o);
+  auto P = [&](double x, double y, double z) { return o + size * rg::Vec3(x, y, z); };
+  addBox(s, P(0.15, 0.3, 0.2), P(0.45, 0.3001, 0.8), 0);
+  addBox(s, P(0.55, 0.2, 0.2), P(0.85, 0.25, 0.8), 0);
+  addBox(s, P(0.55, 0.2501, 0.2), P(0.85, 0.3, 0.8), 0);
+  return s;
+}
+
 inline void expectContains(const std::string& msg, std::initializer_list<std::string> parts) {
   for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
 }

@@ -506,8 +506,9 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   if (getenv("RG_VERBOSE"))
     printf("%d patches, %d links, %d from clusters\n", s.stats().patches, s.stats().links, s.stats().clusterLinks);
   auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
-                    uint64_t seed) {
+                    uint64_t seed, int maxRejection = 16) {
     GatherOptions o = opts(e, m, c);
+    o.maxRejection = maxRejection;
     o.camera = cam;
     o.width = o.height = size;
     o.spp = spp;
@@ -533,8 +534,13 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // here: formfactors, which
   // draws no stratum and no pixel pair (its point test above covers it) and costs a sum over
   // every link per sample.
-  struct Cfg { std::string e; Method m; ColourMode c; int spp, K; };
+  // Method C with one try per sample (maxRejection 1): a link accepts with probability
+  // PSA(j)/PSA(box), often under a half, so most terms take C's fall-back, an independent
+  // method-B draw, and the image must still agree (the fall-back is unbiased only if it is
+  // taken exactly when no try hit).
+  struct Cfg { std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16; };
   const Cfg cfgs[] = {
+      {"links", Method::C, ColourMode::Balance, 64, 1, 1},
       {"links", Method::A, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 1},
       {"links", Method::B, ColourMode::Sum, 64, 1},     {"links", Method::C, ColourMode::Balance, 64, 1},
       {"links", Method::D, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 4},
@@ -543,11 +549,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
       {"mis", Method::B, ColourMode::Sum, 64, 4},
   };
   for (const Cfg& c : cfgs) {
-    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7);
+    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection);
     const Agreement a = compareImages(img, ref);
     if (getenv("RG_VERBOSE"))
-      printf("%-12s %s %-8s K=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(), methodName(c.m),
-             colourName(c.c), c.K, 100 * a.relDiff, 100 * a.relSe, a.z);
+      printf("%-12s %s %-8s K=%d tries=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(), methodName(c.m),
+             colourName(c.c), c.K, c.maxRejection, 100 * a.relDiff, 100 * a.relSe, a.z);
     // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
     EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
                                   << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";

@@ -1172,6 +1172,56 @@ TEST(CosineBox, RejectionChi2) {
   expectChi2(obs, expd, "cosine box, rejection");
 }
 
+// A badly formed bounding region: a sliver whose arc runs from near the pole to near the horizon
+// across 172 degrees of azimuth. Its (theta, phi) box is most of half the hemisphere, the sliver
+// a few 1e-4 of it. Rejection must stop after maxTries tries (4 outputs of the generator each:
+// two uniforms of two outputs), and the estimator "an accepted direction gives PSA(p), else an
+// independent method-B draw" must still be unbiased.
+TEST(CosineBox, BadlyFormedBoxIsBoundedAndUnbiased) {
+  Vec3 x(0.0), n(0, 0, 1);
+  auto dir = [](double th, double ph) {
+    return Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+  };
+  const Vec3 a = dir(0.1, 0.0), b = dir(1.4, 3.0), w = glm::normalize(glm::cross(a, b));
+  const Polygon p = facing(tri(a, b, b + 1e-3 * w), x);
+  CosineBoxSampler C(x, n, p);
+  ASSERT_TRUE(C.valid());
+  const double pacc = C.acceptanceProbability(), psa = projectedSolidAngle(x, n, p);
+  EXPECT_GT(pacc, 0.0);
+  EXPECT_LT(pacc, 1e-3);  // the box is badly formed
+  SolidAngleSampler B(x, p);
+  ASSERT_TRUE(B.valid());
+  const int kTries = 16, N = 400000;
+  Rng rng(83, 0);
+  Accum est;
+  int accepted = 0;
+  for (int i = 0; i < N; ++i) {
+    Rng before = rng;
+    bool acc;
+    const Vec3 d = C.sampleRejection(rng, kTries, &acc);
+    ASSERT_TRUE(isUnitFinite(d));
+    if (acc) {
+      ++accepted;
+      ASSERT_TRUE(rayHitsPolygon(x, d, p));
+      est.add(C.polygonProjectedSolidAngle());
+    } else {
+      // Exactly kTries tries were made: the generator moved on by 4 kTries outputs.
+      before.advance(4 * kTries);
+      ASSERT_EQ(before.next(), Rng(rng).next());
+      double u1 = rng.uniform(), u2 = rng.uniform();
+      est.add(B.solidAngle() * std::max(0.0, glm::dot(n, B.sample(u1, u2))));
+    }
+  }
+  // Acceptance 1 - (1 - pacc)^kTries, binomial, 4 sigma; the estimate within 4 standard errors.
+  const double q = 1 - std::pow(1 - pacc, kTries);
+  EXPECT_NEAR(double(accepted) / N, q, 4 * std::sqrt(q * (1 - q) / N));
+  const MeanSe m = est.get();
+  EXPECT_NEAR(m.mean, psa, 4 * m.se) << "psa " << psa << ", accepted " << accepted;
+  // The fall-back must be an independent draw: reusing the last rejected direction (which
+  // missed p) would estimate 0 for every fall-back, a bias of -(1 - q) psa, far outside.
+  EXPECT_GT((1 - q) * psa, 20 * m.se);
+}
+
 // =============================================================================================
 // Robustness
 // =============================================================================================
@@ -1274,6 +1324,26 @@ TEST(SamplingRobustness, PointExtremelyClose) {
   EXPECT_FALSE(Sg.usesRectangle());
   EXPECT_NEAR(Sg.solidAngle(), nearFieldSolidAngle(g, f, h), 4e-15);
   EXPECT_NEAR(projectedSolidAngle(f + Vec3(0, 0, h), n, g), kPi, 1e-8);  // F = 1 - O(h)
+}
+
+TEST(SamplingRobustness, SolidAnglesNeedDouble) {
+  // A 1e-5 x 0.7e-5 rectangle at distance 1, at coordinates of order 1, seen from above a corner
+  // (x's foot on it): Omega = atan(XY / (h sqrt(X^2 + Y^2 + h^2))) in closed form, as the sum of
+  // the solid angles of its two triangles. The evaluation keeps a relative error ~eps r/a with
+  // r/a = 1e5: ~1e-11 in double, ~1e-3 in float (points and arithmetic). Measured: 3.6e-12, 2.7e-4.
+  // Asserted: double within 1e-9; float more than 1e-4 off, so that computing in float would fail
+  // the first check by far.
+  const double X = 1e-5, Y = 0.7e-5, h = 1.0;
+  const Vec3 c0(0.71, 0.23, 1.13), x = c0 - Vec3(0, 0, h);
+  const Vec3 c1 = c0 + Vec3(X, 0, 0), c2 = c0 + Vec3(X, Y, 0), c3 = c0 + Vec3(0, Y, 0);
+  const double exact = std::atan(X * Y / (h * std::sqrt(X * X + Y * Y + h * h)));
+  const double d = triangleSolidAngle(x, c0, c1, c2) + triangleSolidAngle(x, c0, c2, c3);
+  EXPECT_NEAR(d / exact, 1.0, 1e-9);
+  const glm::vec3 xf(x), f0(c0), f1(c1), f2(c2), f3(c3);
+  const float f = triangleSolidAngleIn<float>(xf, f0, f1, f2) + triangleSolidAngleIn<float>(xf, f0, f2, f3);
+  EXPECT_GT(std::fabs(double(f) / exact - 1.0), 1e-4) << "float: " << f << ", exact " << exact;
+  if (getenv("RG_VERBOSE"))
+    printf("relative error: double %.2e, float %.2e\n", d / exact - 1, double(f) / exact - 1);
 }
 
 TEST(SamplingRobustness, LargeCoordinates) {
