@@ -13,3 +13,11 @@ set_tests_properties(Filters.RenderingDropBlueFails PROPERTIES
   PASS_REGULAR_EXPRESSION "vtkRegressionTestImage: failed \\(blue dropped\\)")
 set_tests_properties(Filters.Rendering Filters.RenderingDropBlueFails PROPERTIES TIMEOUT 120
   LABELS "${rg_labels}")
+
+# ---- C++: the pipeline without rendering and each filter's bad input (the filters' leak check
+# under scripts/sanitize.sh) ----
+add_executable(TestRGPipeline TestRGPipeline.cxx)
+target_link_libraries(TestRGPipeline PRIVATE RadGather::Filters VTK::CommonCore VTK::CommonDataModel)
+add_test(NAME Filters.Pipeline COMMAND TestRGPipeline ${rg_data}/cornell_box.obj ${rg_tmp})
+set_tests_properties(Filters.Pipeline PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "pipeline ok"
+  LABELS "${rg_labels}")
