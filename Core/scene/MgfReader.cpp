@@ -504,8 +504,9 @@ private:
   // An included file read many times repeats its warnings: each distinct one is kept once.
   void warn(const std::string& msg) {
     ++scene_.warningCount;
+    if (scene_.warnings.size() >= kMaxSceneWarnings) return;  // counted only: arrays repeat them
     const std::string w = where() + ": " + msg;
-    if (scene_.warnings.size() < kMaxSceneWarnings && warned_.insert(w).second) scene_.warnings.push_back(w);
+    if (warned_.insert(w).second) scene_.warnings.push_back(w);
   }
   std::set<std::string> warned_;
   Material& material() { return materials_.items[materials_.current]; }

@@ -1,6 +1,7 @@
 // The inputs the fuzzers (Testing/Fuzz) found crashing, hanging or blowing up memory, each kept in
 // its seed corpus (Testing/Fuzz/corpus/<target>/regress-*, replayed by every fuzz run) and
-// checked here in the normal suite: each must give its clear rg::Error (input).
+// checked here in the normal suite: each must give its clear rg::Error (input, or I/O for a
+// missing include).
 #include "Error.h"
 #include "FuzzInput.h"
 #include "TestScenes.h"
@@ -19,6 +20,7 @@ struct Regression {
   const char* target;    ///< corpus/<target>/
   const char* file;
   const char* message;   ///< part of the expected error message
+  rg::ErrorKind kind = rg::ErrorKind::Input;
 };
 
 const Regression kRegressions[] = {
@@ -40,6 +42,11 @@ const Regression kRegressions[] = {
     {"exr", "regress-preview-shorter-than-8-bytes.exr", "its pixels do not fill it"},
     // A 493-byte EXR declaring 10000x10000 pixels: readExr allocated the 2.8 GB image first.
     {"exr", "regress-data-window-too-large-for-file.exr", "too many for a file of 493 bytes"},
+    // Nested arrays repeating unknown entities and a face: 0.14 s in a Release build, over the
+    // fuzzer's 10 s in its instrumented one under load (each repetition built its warning
+    // again). Now a warning past the kept ones is only counted, and the fuzz target bounds the
+    // entities read at 200,000. It ends at an include the corpus does not have.
+    {"mgf", "regress-repeated-warnings-in-arrays.mgf", "cannot open include file", rg::ErrorKind::IO},
 };
 
 void load(const std::string& target, const std::string& file, const std::string& dir) {
@@ -72,7 +79,7 @@ TEST_P(FuzzRegressions, GivesItsClearError) {
     load(r.target, r.file, dir.path());
     ADD_FAILURE() << r.file << ": no error";
   } catch (const rg::Error& e) {
-    EXPECT_EQ(e.kind(), rg::ErrorKind::Input) << r.file << ": " << e.what();
+    EXPECT_EQ(e.kind(), r.kind) << r.file << ": " << e.what();
     EXPECT_NE(std::string(e.what()).find(r.message), std::string::npos) << r.file << ": " << e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << r.file << ": an exception other than rg::Error: " << e.what();

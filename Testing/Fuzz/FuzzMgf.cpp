@@ -9,8 +9,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = rg::fuzz::writeParts(rg::fuzz::dir(), data, size, {"scene.mgf", "b.mgf", "c.mgf"});
   rg::MgfLimits limits;
-  limits.maxFaces = 200000;
-  limits.maxEntities = 1000000;
+  limits.maxFaces = 100000;
+  limits.maxEntities = 200000;
   rg::fuzz::expectCleanResult([&] { rg::loadMgf(path, rg::kMgfCircleSegments, limits); });
   return 0;
 }
