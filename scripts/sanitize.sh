@@ -2,11 +2,12 @@
 # The Core and command-line tests under AddressSanitizer (with its LeakSanitizer, the leak check)
 # and UndefinedBehaviorSanitizer, in a build of their own (RADGATHER_SANITIZE=ON).
 #   scripts/sanitize.sh [build-dir]      (default: ./build-asan)
-# Not built: the VTK filters (ParaView's VTK and Python are not instrumented; the filters are thin
-# wrappers over the Core tested here) and the benchmarks. Not run: the tests that need Mitsuba,
-# pyvista or ParaView's Python (Study.*, Python.StudyMetrics, Readme.examples: no code of ours
-# runs in them, or only the normal build/); Python.VtpReadback runs, as it drives the instrumented
-# radgather. Not run either, for time: the slowest Core tests, each an agreement of estimators in
+# The VTK filters are built and tested here too: the C++ filter tests (Filters.Pipeline, the
+# filters' leak check, and Filters.Rendering) as they are; the Python and ParaView ones with the
+# ASan runtime preloaded into the uninstrumented interpreters and the leak check off there
+# (Filters/RadGather/Testing/Python/CMakeLists.txt says why). Not built: the benchmarks. Not run:
+# the tests that need Mitsuba (Study.*, Python.StudyMetrics, Readme.examples: no code of ours
+# runs in them, or only the normal build/). Not run either, for time: the slowest Core tests, each an agreement of estimators in
 # expectation that takes 3.5 to 7.5 minutes under ASan (GatherImages.*, 5 tests, and
 # Clustering.AgreesWithAllPairsOnTheCornellBox); the rest of their files (gather/TestGather.cpp,
 # radiosity/TestCluster.cpp) runs. Extra arguments go to ctest.
@@ -20,7 +21,7 @@ if [ ! -f "$build/build.ninja" ]; then
   # -O1 -g without NDEBUG: readable stacks, reasonable speed.
   cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DRADGATHER_SANITIZE=ON -DRADGATHER_BUILD_FILTERS=OFF -DRADGATHER_BUILD_BENCHMARKS=OFF \
+    -DRADGATHER_SANITIZE=ON -DRADGATHER_BUILD_FILTERS=ON -DRADGATHER_BUILD_BENCHMARKS=OFF \
     >"$build.cmake.log" 2>&1 || { cat "$build.cmake.log" >&2; exit 1; }
 fi
 cmake --build "$build" -j "${CMAKE_BUILD_PARALLEL_LEVEL:-2}"

@@ -9,6 +9,19 @@ set(rg_pyenv
   "RG_BASELINE_DIR=${rg_baselines}"
   "RG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "RG_BUILD_DIR=${CMAKE_BINARY_DIR}")
+if(RADGATHER_SANITIZE)
+  # The instrumented modules load into an uninstrumented interpreter: the ASan runtime must come
+  # first (LD_PRELOAD), and libstdc++ with it: the interpreter does not link it, and ASan's
+  # __cxa_throw interceptor, resolved at start, would find no real __cxa_throw and abort at the
+  # first C++ exception. The interpreter's own blocks still live at exit would all be reported as
+  # leaks, so the leak check is off here; the C++ pipeline test (Cxx/) checks the filters' leaks.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+    OUTPUT_VARIABLE rg_asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+    OUTPUT_VARIABLE rg_stdcxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND rg_pyenv "LD_PRELOAD=${rg_asan_runtime}:${rg_stdcxx_runtime}"
+    "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:print_stacktrace=1")
+endif()
 foreach(t IN ITEMS filters image_compare progress pyvista registry options_surface solution_file)
   add_test(NAME Python.${t}
     COMMAND ${RG_SYSTEM_PYTHON} -m pytest -q -rs -p no:cacheprovider ${rg_pytests}/test_${t}.py)
