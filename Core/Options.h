@@ -87,6 +87,11 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
   v.number(OptionInfo{"occluded-weight", "OccludedWeight",
                       "links: defensive choice weight of links the solver found occluded (relative to F*L)", 0, 1},
            o.occludedWeight);
+  v.number(OptionInfo{"link-candidates", "LinkCandidates",
+                      "links: resample the link choice from this many candidates by their point contribution "
+                      "(0: the table's choice by F vis L, the paper's)",
+                      0, 1024},
+           o.linkCandidates);
   v.number(OptionInfo{"mis-hemisphere", "MisHemisphere",
                       "mis: probability of the cosine-hemisphere strategy (else links, method B)", 0, 1, true},
            o.misHemisphere);

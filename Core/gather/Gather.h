@@ -45,6 +45,13 @@ struct GatherOptions {
   /// Defensive weight for links the solver found occluded, relative to F*L: keeps the
   /// estimator unbiased if the solver's rays missed a gap.
   double occludedWeight = 0.01;
+  /// links: 0 chooses a link from the table, P_j ~ F_pj vis_pj L_j (the paper's choice, by the
+  /// form factor averaged over the link's receiver). M > 0 resamples the choice (Talbot's
+  /// resampled importance sampling): M candidates from that table mixed with a uniform choice
+  /// (a quarter), one of them kept by its point contribution psa(x -> j) vis_j L_j, which is
+  /// analytic and casts no ray. The weight stays bounded where F(x -> j) >> F_pj: at creases and
+  /// across near-coincident surfaces.
+  int linkCandidates = 0;
   /// Next-event estimation sums over all emitter patches up to this many; with more, each
   /// sample picks one emitter with probability proportional to its power.
   int neeSumLimit = 8;

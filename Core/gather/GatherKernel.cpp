@@ -129,7 +129,7 @@ const LinkTable& GatherKernel::table(int leaf) const {
           sum += wc;
         }
         w[3].push_back(sum);
-        t->entries.push_back({l->source, l->cls == VisClass::Full ? 1 : 0, {0, 0, 0, 0}});
+        t->entries.push_back({l->source, l->cls == VisClass::Full ? 1 : 0, {0, 0, 0, 0}, float(vw)});
       }
     };
     for (int a = leaf; a >= 0; a = el[a].parent) {

@@ -89,6 +89,7 @@ struct LinkTable {
     int32_t source;   // source element of the link
     int32_t full;     // the link is proven fully visible
     double pmf[4];    // channel 0..2 and summed-channel probabilities of choosing this entry
+    float vis;        // the visibility weight of the choice (the defensive one if found occluded)
   };
   struct Cell {
     double keep;    // Vose: keep this bin with this probability, else take alias

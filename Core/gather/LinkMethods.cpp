@@ -28,18 +28,23 @@ int chooseLink(const LinkTable& tb, ColourMode colour, SampleContext& c, double&
   // Balance heuristic (Veach & Guibas 1995) over the three channel pdfs, with the pixel's
   // samples allotted to the channels in proportion to P^c (stratified over the pixel):
   // weight 1 / sum_c (n_c/N) P^c_j.
+  const int ch = chooseChannel(tb, uc);
+  double unused;
+  const int j = tb.sample(ch, c.rng.uniform(), unused);
+  pj = linkChoicePmf(tb, j, colour);
+  return j;
+}
+
+int chooseChannel(const LinkTable& tb, double u) {
   const double tot = tb.P.sum();
   double acc = 0;
   int ch = 2;
   for (int ci = 0; ci < 3; ++ci) {
     acc += tb.P[ci] / tot;
-    if (uc < acc) { ch = ci; break; }
+    if (u < acc) { ch = ci; break; }
   }
   while (tb.empty[ch]) ch = (ch + 1) % 3;
-  double unused;
-  const int j = tb.sample(ch, c.rng.uniform(), unused);
-  pj = linkChoicePmf(tb, j, colour);
-  return j;
+  return ch;
 }
 
 double linkChoicePmf(const LinkTable& tb, int j, ColourMode colour) {

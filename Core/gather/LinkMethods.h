@@ -25,6 +25,9 @@ ColourMode parseColour(const std::string& s);
 /// samples stratified over the choice (c.stratum of c.strata). Returns the entry (-1: none) and
 /// its probability pj, the mixture's (linkChoicePmf).
 int chooseLink(const LinkTable& tb, ColourMode colour, SampleContext& c, double& pj);
+/// Balance: the channel whose table chooseLink draws from, for u uniform in [0, 1): channel c
+/// with probability P^c / sum P (a non-empty one).
+int chooseChannel(const LinkTable& tb, double u);
 /// The probability that chooseLink returns entry j.
 double linkChoicePmf(const LinkTable& tb, int j, ColourMode colour);
 

@@ -149,14 +149,18 @@ std::string gatherSummaryText(const GatherReport& g) {
   const GatherStats& gs = *g.stats;
   const EstimatorInfo& e = *g.estimator;
   const bool png = g.pngFile != "none";
+  const std::string resampled = go.estimator == "links" && go.linkCandidates > 0
+                                    ? ", choice resampled from " + std::to_string(go.linkCandidates) + " candidates"
+                                    : std::string();
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "  gather    %s%s%s%s, %dx%d, %d spp x %d per hit: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
+                "  gather    %s%s%s%s%s, %dx%d, %d spp x %d per hit: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
                 " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
                 "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
                 "  wrote     %s%s%s\n",
                 go.estimator.c_str(), e.usesMethod ? " method " : "", e.usesMethod ? methodName(go.method) : "",
-                e.usesColour ? (go.colour == ColourMode::Sum ? " colour sum" : " colour balance") : "", go.width,
+                e.usesColour ? (go.colour == ColourMode::Sum ? " colour sum" : " colour balance") : "",
+                resampled.c_str(), go.width,
                 go.height, go.spp, go.hitSamples, gs.timeRender, gs.mraysPerSec, (unsigned long long)gs.cameraRays,
                 (unsigned long long)gs.shadowRays, (unsigned long long)gs.hemisphereRays, gs.raysPerSample(),
                 (unsigned long long)gs.tablesBuilt, gs.tableBytes / 1048576.0, gs.mean.r, gs.mean.g, gs.mean.b,
@@ -178,6 +182,9 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"max_rejection", go.maxRejection},
                  {"nee_sum_limit", go.neeSumLimit},
                  {"occluded_weight", go.occludedWeight},
+                 {"link_candidates", go.linkCandidates},
+                 {"mis_hemisphere", go.misHemisphere},
+                 {"bounces", go.bounces},
                  {"seed", go.seed},
                  {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
                  {"rays_per_sample", gs.raysPerSample()},

@@ -250,6 +250,13 @@
         <Documentation>Links estimator: the choice weight of links the solver found occluded,
           relative to F*L. Above 0 the estimator stays unbiased if the solver's rays missed a gap.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="LinkCandidates" label="Link Candidates" command="SetLinkCandidates"
+                         number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="1024"/>
+        <Documentation>Links estimator: resample the link choice from this many candidates by
+          their point contribution, analytic and without a ray (0: the table's choice by F vis L,
+          the paper's). Bounds the weights at creases and across near-coincident surfaces.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="MaxRejection" label="Method C Tries" command="SetMaxRejection"
                          number_of_elements="1" default_values="16">
         <IntRangeDomain name="range" min="1" max="1024"/>

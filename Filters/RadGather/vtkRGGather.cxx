@@ -157,6 +157,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.seed = static_cast<uint64_t>(this->Seed);
     go.threads = this->Threads;
     go.occludedWeight = this->OccludedWeight;
+    go.linkCandidates = this->LinkCandidates;
     go.maxRejection = this->MaxRejection;
     go.neeSumLimit = this->NeeSumLimit;
     go.misHemisphere = this->MisHemisphere;
@@ -208,6 +209,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
+     << indent << "LinkCandidates: " << this->LinkCandidates << "\n"
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "Size: " << this->Width << " x " << this->Height << "\n"
      << indent << "Threads: " << this->Threads << "\n"

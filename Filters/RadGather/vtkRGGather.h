@@ -128,6 +128,13 @@ public:
   ///@}
 
   ///@{
+  /// Links estimator: resample the link choice from this many candidates by their point
+  /// contribution (0, the default: the table's choice by F vis L, the paper's).
+  vtkSetClampMacro(LinkCandidates, int, 0, 1024);
+  vtkGetMacro(LinkCandidates, int);
+  ///@}
+
+  ///@{
   /// Method C: tries of the (theta,phi)-box sampler before falling back to B; default 16.
   vtkSetClampMacro(MaxRejection, int, 1, 1 << 20);
   vtkGetMacro(MaxRejection, int);
@@ -197,6 +204,7 @@ protected:
   int Height = 256;
   int Threads = 0;
   double OccludedWeight = 0.01;
+  int LinkCandidates = 0;
   int MaxRejection = 16;
   int NeeSumLimit = 8;
   double MisHemisphere = 0.5;

@@ -96,8 +96,10 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
   ASSERT_GT(s.stats().linksPartial, 0);
   const int floor = 2;  // y = 0 face
   const Vec3 points[3] = {Vec3(0.5, 0.0, 0.5), Vec3(0.25, 0.0, 0.6), Vec3(0.1, 0.0, 0.1)};
-  struct Cfg { std::string e; Method m; ColourMode c; int M; };
+  struct Cfg { std::string e; Method m; ColourMode c; int M, candidates = 0; };
   const Cfg cfgs[] = {
+      {"links", Method::B, ColourMode::Balance, 100000, 8},
+      {"links", Method::D, ColourMode::Sum, 100000, 8},
       {"hemisphere", Method::B, ColourMode::Sum, 400000},
       {"nee", Method::B, ColourMode::Sum, 100000},
       {"links", Method::A, ColourMode::Balance, 100000},
@@ -112,11 +114,13 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
     Estimate r = sampleMany(ref, x, leaf, 20000, 1);
     ASSERT_GT(r.mean.r, 0);
     for (const Cfg& c : cfgs) {
-      Gatherer g(s, opts(c.e, c.m, c.c));
+      GatherOptions go = opts(c.e, c.m, c.c);
+      go.linkCandidates = c.candidates;
+      Gatherer g(s, go);
       Estimate e = sampleMany(g, x, leaf, c.M, 2);
       if (getenv("RG_VERBOSE"))
-        printf("%-12s %s %-8s at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
-               methodName(c.m), colourName(c.c), x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
+        printf("%-12s %s %-8s M=%d at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
+               methodName(c.m), colourName(c.c), c.candidates, x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(e.mean[ch], r.mean[ch], 5 * std::hypot(e.se[ch], r.se[ch]))
             << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " at ("
@@ -506,9 +510,10 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   if (getenv("RG_VERBOSE"))
     printf("%d patches, %d links, %d from clusters\n", s.stats().patches, s.stats().links, s.stats().clusterLinks);
   auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
-                    uint64_t seed, int maxRejection = 16) {
+                    uint64_t seed, int maxRejection = 16, int candidates = 0) {
     GatherOptions o = opts(e, m, c);
     o.maxRejection = maxRejection;
+    o.linkCandidates = candidates;
     o.camera = cam;
     o.width = o.height = size;
     o.spp = spp;
@@ -538,9 +543,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // PSA(j)/PSA(box), often under a half, so most terms take C's fall-back, an independent
   // method-B draw, and the image must still agree (the fall-back is unbiased only if it is
   // taken exactly when no try hit).
-  struct Cfg { std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16; };
+  // And the link choice resampled from 8 candidates by point contribution (linkCandidates).
+  struct Cfg { std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0; };
   const Cfg cfgs[] = {
       {"links", Method::C, ColourMode::Balance, 64, 1, 1},
+      {"links", Method::B, ColourMode::Balance, 64, 1, 16, 8},
       {"links", Method::A, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 1},
       {"links", Method::B, ColourMode::Sum, 64, 1},     {"links", Method::C, ColourMode::Balance, 64, 1},
       {"links", Method::D, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 4},
@@ -549,11 +556,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
       {"mis", Method::B, ColourMode::Sum, 64, 4},
   };
   for (const Cfg& c : cfgs) {
-    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection);
+    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates);
     const Agreement a = compareImages(img, ref);
     if (getenv("RG_VERBOSE"))
-      printf("%-12s %s %-8s K=%d tries=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(), methodName(c.m),
-             colourName(c.c), c.K, c.maxRejection, 100 * a.relDiff, 100 * a.relSe, a.z);
+      printf("%-12s %s %-8s K=%d tries=%d M=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(), methodName(c.m),
+             colourName(c.c), c.K, c.maxRejection, c.candidates, 100 * a.relDiff, 100 * a.relSe, a.z);
     // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
     EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
                                   << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";

@@ -208,17 +208,21 @@ TEST(RadiosityStability, NearCoincidentSurfacesInAFurnace) {
                        {Vec3(0.3, 0.3001, 0.5), Vec3(0, 1, 0), "slab top", true},
                        {Vec3(0.3, 0.3, 0.21), Vec3(0, -1, 0), "slab bottom", true},
                        {Vec3(0.5, 0.0, 0.5), Vec3(0, 1, 0), "floor between them", true}};
-  struct Est { const char* e; Method m; };
-  const Est ests[] = {{"nee", Method::B},   {"hemisphere", Method::B}, {"formfactors", Method::D}, {"mis", Method::B},
-                      {"links", Method::B}, {"links", Method::C},      {"links", Method::D}};
+  // With the choice resampled by point contribution (linkCandidates 8), the links estimator
+  // finds those quarter-faces at every point.
+  struct Est { const char* e; Method m; int candidates; };
+  const Est ests[] = {{"nee", Method::B, 0},   {"hemisphere", Method::B, 0}, {"formfactors", Method::D, 0},
+                      {"mis", Method::B, 0},   {"links", Method::B, 0},      {"links", Method::C, 0},
+                      {"links", Method::D, 0}, {"links", Method::B, 8},      {"links", Method::D, 8}};
   for (const Est& es : ests) {
     const char* est = es.e;
     GatherOptions go;
     go.estimator = est;
     go.method = es.m;
+    go.linkCandidates = es.candidates;
     Gatherer g(s, go);
     for (const At& a : points) {
-      if (!a.links && std::string(est) == "links") continue;
+      if (!a.links && std::string(est) == "links" && es.candidates == 0) continue;
       int patch = -1;
       for (size_t i = 0; i < mesh.patches.size() && patch < 0; ++i) {
         const Patch& p = mesh.patches[i];
@@ -242,7 +246,8 @@ TEST(RadiosityStability, NearCoincidentSurfacesInAFurnace) {
         sum2 += v * v;
       }
       const double mean = sum / M, se = std::sqrt(std::max(0.0, sum2 / M - mean * mean) / M);
-      if (getenv("RG_VERBOSE")) printf("%-11s %s %-42s I/pi %.5f +- %.5f\n", est, methodName(es.m), a.what, mean, se);
+      if (getenv("RG_VERBOSE"))
+        printf("%-11s %s M=%d %-42s I/pi %.5f +- %.5f\n", est, methodName(es.m), es.candidates, a.what, mean, se);
       EXPECT_GE(mean, lo - 5 * se) << est << " " << methodName(es.m) << " " << a.what;
       EXPECT_LE(mean, hi + 5 * se) << est << " " << methodName(es.m) << " " << a.what;
     }
