@@ -43,8 +43,12 @@ struct GatherOptions {
   int tile = 16;
   int maxRejection = 16;    ///< method C: tries before falling back to B
   /// Defensive weight for links the solver found occluded, relative to F*L: keeps the
-  /// estimator unbiased if the solver's rays missed a gap.
-  double occludedWeight = 0.01;
+  /// estimator unbiased if the solver's rays missed a gap. 0.1: measured against Mitsuba (256^2,
+  /// 64 spp), links B's error at 0.01 / 0.1 / 0.3 was 12.3 / 10.9 / 10.9% on the Cornell box and
+  /// 9.1 / 8.7 / 8.8% in the occluded room, its worst 1% of pixels 38 / 21 / 19% and 34 / 25 / 25%
+  /// of the squared error (links found occluded are visible from parts of their receivers, and
+  /// 1/0.01 was their weight there); mis did not change (6.4%, 3.7%).
+  double occludedWeight = 0.1;
   /// links: 0 chooses a link from the table, P_j ~ F_pj vis_pj L_j (the paper's choice, by the
   /// form factor averaged over the link's receiver). M > 0 resamples the choice (Talbot's
   /// resampled importance sampling): M candidates from that table mixed with a uniform choice

@@ -245,7 +245,7 @@
         <Documentation>Stratified, jittered samples per pixel.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="OccludedWeight" label="Occluded Link Weight" command="SetOccludedWeight"
-                            number_of_elements="1" default_values="0.01">
+                            number_of_elements="1" default_values="0.1">
         <DoubleRangeDomain name="range" min="0" max="1"/>
         <Documentation>Links estimator: the choice weight of links the solver found occluded,
           relative to F*L. Above 0 the estimator stays unbiased if the solver's rays missed a gap.</Documentation>

@@ -122,7 +122,7 @@ public:
 
   ///@{
   /// Weight of links the solver found occluded, relative to F*L (keeps the links estimator
-  /// unbiased if the solver's rays missed a gap). Default 0.01.
+  /// unbiased if the solver's rays missed a gap). Default 0.1.
   vtkSetClampMacro(OccludedWeight, double, 0.0, 1.0);
   vtkGetMacro(OccludedWeight, double);
   ///@}
@@ -203,7 +203,7 @@ protected:
   int Width = 256;
   int Height = 256;
   int Threads = 0;
-  double OccludedWeight = 0.01;
+  double OccludedWeight = 0.1;
   int LinkCandidates = 0;
   int MaxRejection = 16;
   int NeeSumLimit = 8;
