@@ -19,7 +19,8 @@ const Scene& cornell() {
 }
 PatchMesh paperMesh() {
   MeshOptions mo;
-  mo.maxEdge = 95.0;  // 366 patches, the paper's scale (361)
+  mo.maxEdge = 95.0;  // 366 patches, the paper's scale (361), with the faces uncut as the paper's
+  mo.contactGap = 0;
   return meshScene(cornell(), mo);
 }
 } // namespace

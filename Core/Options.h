@@ -37,6 +37,11 @@ constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 template <class V> void visitOptions(MeshOptions& o, V& v) {
   v.number(OptionInfo{"patch-size", "PatchSize", "longest patch edge in scene units (0: as input)", 0, kNoLimit},
            o.maxEdge);
+  v.number(OptionInfo{"contact-gap", "ContactGap",
+                      "cut into a face the edges of objects resting on it within this distance of its plane, "
+                      "relative to the scene size (0: off)",
+                      0, 1},
+           o.contactGap);
 }
 
 template <class V> void visitOptions(RadiosityOptions& o, V& v) {
@@ -98,6 +103,11 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
   v.number(OptionInfo{"bounces", "Bounces",
                       "nee: bounces before reading the radiosity solution (1: the final gather)", 1, 16},
            o.bounces);
+  v.number(OptionInfo{"near-factor", "NearFactor",
+                      "nee: a hemisphere hit closer than this times its element's size bounces once more instead "
+                      "of reading the solution there (0: never)",
+                      0, 1e3},
+           o.nearFactor);
   v.choice(OptionInfo{"estimator", "Estimator", "final gather estimator (radgather estimators lists them)"},
            o.estimator, estimatorChoices());
   v.choice(OptionInfo{"method", "Method", "links estimator: A area, B solid angle, C cosine box, D analytic"},

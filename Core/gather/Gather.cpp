@@ -50,6 +50,8 @@ void Gatherer::validate(const GatherOptions& o) {
   if (o.tile < 1) throw Error("tile size must be >= 1");
   if (o.bounces > 1 && findEstimator(o.estimator).name != std::string("nee"))
     throw Error("bounces > 1 is implemented for the nee estimator only (got " + o.estimator + ")");
+  if (o.nearFactor > 0 && findEstimator(o.estimator).name != std::string("nee"))
+    throw Error("near-factor is implemented for the nee estimator only (got " + o.estimator + ")");
   if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))
     throw Error("samples per pixel times gather samples per hit must be at most 16777216");
   PinholeCamera check(o.camera, o.width, o.height);

@@ -66,6 +66,13 @@ struct GatherOptions {
   /// final gather). Each further bounce estimates L - Le at the hit by nee again, so the
   /// solution's error reaches the image multiplied by rho once more.
   int bounces = 1;
+  /// nee: a hemisphere ray whose hit lies closer than this times the hit element's size (the
+  /// square root of its area) bounces once more instead of reading L~ there, up to
+  /// kMaxNearBounces times a path. A constant element read from close by carries its average,
+  /// not the radiance at the point it is seen from (bright next to the dark foot of a wall).
+  /// 0: never.
+  double nearFactor = 0;
+  static constexpr int kMaxNearBounces = 2;
   Camera camera;
   std::function<bool(double)> progress;  ///< fraction done; return false to abort
 };

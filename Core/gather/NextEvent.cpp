@@ -11,36 +11,50 @@ namespace {
 class NextEvent final : public IrradianceEstimator {
 public:
   NextEvent(const GatherKernel& k, const GatherOptions& o)
-      : k_(k), direct_(k, o.neeSumLimit), bounces_(o.bounces) {}
+      : k_(k), direct_(k, o.neeSumLimit), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor) {}
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     RGB direct = direct_.estimate(p, c);
-    if (bounces_ <= 1) return direct + k_.cosineGather(p, c, true);
+    if (bounces_ <= 1 && near2_ <= 0) return direct + k_.cosineGather(p, c, true);
     GatherPoint q;
     if (!k_.traceCosine(p, c.u[0], c.u[1], c, q)) return direct;
-    return direct + further(q, k_.elements()[q.leaf].rho, 2, c);
+    const Element& e = k_.elements()[q.leaf];
+    if (bounces_ > 1) return direct + further(q, e.rho, 2, 0, c);
+    if (near(p, q, e)) return direct + further(q, e.rho, 2, 1, c);
+    return direct + (e.L - e.Le) * kPi;
   }
 
 private:
+  // Whether the hit q, on element e, is close enough to p that L~ = e.L is read from too near
+  // (GatherOptions::nearFactor).
+  bool near(const GatherPoint& p, const GatherPoint& q, const Element& e) const {
+    const Vec3 d = q.x - p.x;
+    return near2_ > 0 && glm::dot(d, d) < near2_ * e.area;
+  }
+
   // Bounce `depth` of `bounces_`: pi (L - Le) at q, estimated rather than read from L~ while
   // depth < bounces_. pi (L - Le)(q) = rho_q I(q), and I(q) is estimated again as nee does: its
   // emitters, then one cosine direction. Each bounce multiplies the radiosity solution's error
   // that reaches the image by rho. The returned value is scaled by the throughput T (the
   // product of the reflectances so far), which also scales the deferred shadow rays' values.
-  RGB further(const GatherPoint& q, const RGB& T, int depth, SampleContext& c) const {
+  // `extra` counts the bounces added because a hit was near.
+  RGB further(const GatherPoint& q, const RGB& T, int depth, int extra, SampleContext& c) const {
     const auto& el = k_.elements();
     RGB sum = direct_.estimate(q, c, T);
     const double u1 = c.rng.uniform(), u2 = c.rng.uniform();  // fresh: c.u belongs to the first bounce
     GatherPoint r;
     if (!k_.traceCosine(q, u1, u2, c, r)) return sum;
     const Element& e = el[r.leaf];
-    if (depth < bounces_) return sum + further(r, T * e.rho, depth + 1, c);
+    if (depth < bounces_) return sum + further(r, T * e.rho, depth + 1, extra, c);
+    if (extra < GatherOptions::kMaxNearBounces && near(q, r, e))
+      return sum + further(r, T * e.rho, depth + 1, extra + 1, c);
     return sum + T * (e.L - e.Le) * kPi;
   }
 
   const GatherKernel& k_;
   DirectLight direct_;
   int bounces_;
+  double near2_;
 };
 std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {
   return std::make_unique<NextEvent>(k, o);

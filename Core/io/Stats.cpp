@@ -20,9 +20,9 @@ std::string summaryText(const SolveReport& r) {
   o << "RadGather solve: " << r.scene << "\n";
   std::snprintf(buf, sizeof buf,
                 "  mesh      %d input faces -> %d patches (%d quads, %d triangles); %d triangulated,"
-                " %d degenerate dropped, %d self-intersecting dropped\n",
-                m.inputFaces, m.patches, m.quads, m.triangles, m.triangulated, m.droppedDegenerate,
-                m.droppedSelfIntersecting);
+                " %d cut along %d contact edges, %d degenerate dropped, %d self-intersecting dropped\n",
+                m.inputFaces, m.patches, m.quads, m.triangles, m.triangulated, m.imprinted, m.contactEdges,
+                m.droppedDegenerate, m.droppedSelfIntersecting);
   o << buf;
   std::snprintf(buf, sizeof buf,
                 "  hierarchy %d elements (%d leaves, max level %d), %d links (%d full, %d partial,"
@@ -82,7 +82,8 @@ std::string statsJson(const SolveReport& r) {
   j["mesh"] = {{"input_faces", m.inputFaces},     {"patches", m.patches},
                {"quads", m.quads},                {"triangles", m.triangles},
                {"triangulated", m.triangulated},  {"dropped_degenerate", m.droppedDegenerate},
-               {"dropped_self_intersecting", m.droppedSelfIntersecting}};
+               {"dropped_self_intersecting", m.droppedSelfIntersecting},
+               {"imprinted", m.imprinted},        {"contact_edges", m.contactEdges}};
   j["radiosity"] = {{"elements", s.elements},
                     {"leaves", s.leaves},
                     {"max_level", s.maxLevel},
@@ -185,6 +186,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"link_candidates", go.linkCandidates},
                  {"mis_hemisphere", go.misHemisphere},
                  {"bounces", go.bounces},
+                 {"near_factor", go.nearFactor},
                  {"seed", go.seed},
                  {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
                  {"rays_per_sample", gs.raysPerSample()},

@@ -17,6 +17,12 @@ struct Patch {
 struct MeshOptions {
   /// Longest allowed patch edge in scene units; 0 keeps the input polygons as they are.
   double maxEdge = 0;
+  /// Contact imprinting: an edge of another face that lies within this distance of a face's
+  /// plane, on its front side (relative to the scene's bounding-box diagonal), is cut into the
+  /// face, so that no patch straddles the line where an object rests on it (a block on a floor,
+  /// a lamp under a ceiling). A patch that straddles it averages the lit part with the hidden
+  /// part under the object, and the final gather reads that average next to the object. 0: off.
+  double contactGap = 1e-3;
 };
 
 struct MeshReport {
@@ -24,6 +30,8 @@ struct MeshReport {
   int droppedDegenerate = 0;   ///< zero-area, collinear or too few distinct vertices
   int droppedSelfIntersecting = 0;
   int triangulated = 0;        ///< faces split into triangles (non-convex, non-planar, or > 4 vertices)
+  int imprinted = 0;           ///< faces cut along the edges of objects resting on them (contactGap)
+  int contactEdges = 0;        ///< segments cut into them (the edges, clipped to each face)
   int patches = 0, triangles = 0, quads = 0;
 };
 

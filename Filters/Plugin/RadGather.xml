@@ -58,7 +58,14 @@
                             number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="560"/>
         <Documentation>Longest patch edge in scene units (mm for the Cornell box); 0 keeps the
-        input polygons. 95 gives the paper's 366 patches.</Documentation>
+        input polygons. 95 gives the paper's 366 patches (with Contact Gap 0).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ContactGap" label="Contact Gap" command="SetContactGap"
+                            number_of_elements="1" default_values="0.001">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Cut into a polygon the edges of objects resting on it (within this
+        distance of its plane, relative to the scene's diagonal), so that no patch straddles
+        the line where they touch; 0: off.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="UseCellMaterials" label="Use Cell Materials"
                          command="SetUseCellMaterials" number_of_elements="1" default_values="1">
@@ -282,6 +289,14 @@
           solution. 1 is the final gather; each further bounce multiplies the solution's error
           that reaches the image by the reflectance.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="NearFactor" label="Near Factor (NEE)" command="SetNearFactor"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Next-event estimation: a hemisphere hit closer than this times its
+          element's size bounces once more instead of reading the radiosity solution there,
+          where a constant element's average differs most from the radiance it is seen at
+          (0: never).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1" max="256"/>

@@ -162,6 +162,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.neeSumLimit = this->NeeSumLimit;
     go.misHemisphere = this->MisHemisphere;
     go.bounces = this->Bounces;
+    go.nearFactor = this->NearFactor;
     if (this->Camera)
     {
       double v[3];
@@ -208,6 +209,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "NeeSumLimit: " << this->NeeSumLimit << "\n"
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "Bounces: " << this->Bounces << "\n"
+     << indent << "NearFactor: " << this->NearFactor << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "LinkCandidates: " << this->LinkCandidates << "\n"
      << indent << "Seed: " << this->Seed << "\n"

@@ -156,6 +156,10 @@ public:
   /// nee: bounces before the gather reads the radiosity solution (1: the final gather).
   vtkSetClampMacro(Bounces, int, 1, 16);
   vtkGetMacro(Bounces, int);
+  /// nee: a hemisphere hit closer than this times its element's size bounces once more
+  /// instead of reading the radiosity solution there (0: never).
+  vtkSetClampMacro(NearFactor, double, 0.0, 1000.0);
+  vtkGetMacro(NearFactor, double);
   ///@}
 
   ///@{
@@ -209,6 +213,7 @@ protected:
   int NeeSumLimit = 8;
   double MisHemisphere = 0.5;
   int Bounces = 1;
+  double NearFactor = 0.0;
   // rg::Camera's defaults (no scene's in particular).
   double Eye[3] = { 0.0, 0.0, 0.0 };
   double Target[3] = { 0.0, 0.0, 1.0 };

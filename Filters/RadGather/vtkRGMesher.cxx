@@ -40,6 +40,7 @@ int vtkRGMesher::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     this->UpdateProgress(0.1);
     rg::MeshOptions opt;
     opt.maxEdge = this->PatchSize;
+    opt.contactGap = this->ContactGap;
     const rg::PatchMesh mesh = rg::meshScene(scene, opt);
     this->UpdateProgress(0.9);
     rgvtk::patchesToPolyData(mesh, cellIds, output);
@@ -52,6 +53,7 @@ int vtkRGMesher::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     addCount(fd, "DroppedDegenerate", mesh.report.droppedDegenerate);
     addCount(fd, "DroppedSelfIntersecting", mesh.report.droppedSelfIntersecting);
     addCount(fd, "Triangulated", mesh.report.triangulated);
+    addCount(fd, "Imprinted", mesh.report.imprinted);
     addCount(fd, "SkippedCells", skipped);
   }
   catch (const std::exception& e)
@@ -67,6 +69,7 @@ void vtkRGMesher::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "PatchSize: " << this->PatchSize << "\n";
+  os << indent << "ContactGap: " << this->ContactGap << "\n";
   os << indent << "UseCellMaterials: " << this->UseCellMaterials << "\n";
   os << indent << "DefaultReflectance: " << this->DefaultReflectance[0] << " "
      << this->DefaultReflectance[1] << " " << this->DefaultReflectance[2] << "\n";

@@ -34,6 +34,14 @@ public:
   ///@}
 
   ///@{
+  /// Contact imprinting: edges of other polygons within this distance of a polygon's plane
+  /// (relative to the scene's diagonal) are cut into it, so that no patch straddles the line
+  /// where an object rests on it. 0: off. Default 1e-3.
+  vtkSetClampMacro(ContactGap, double, 0.0, 1.0);
+  vtkGetMacro(ContactGap, double);
+  ///@}
+
+  ///@{
   /// Take materials from the Reflectance / Emission cell arrays when present. Default on.
   vtkSetMacro(UseCellMaterials, vtkTypeBool);
   vtkGetMacro(UseCellMaterials, vtkTypeBool);
@@ -55,6 +63,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double PatchSize = 0.0;
+  double ContactGap = 1e-3;
   vtkTypeBool UseCellMaterials = 1;
   double DefaultReflectance[3] = { 0.5, 0.5, 0.5 };
   double DefaultEmission[3] = { 0.0, 0.0, 0.0 };

@@ -10,6 +10,7 @@ add_executable(RadGatherCoreTests
   scene/TestSceneIO.cpp
   scene/TestMgf.cpp
   scene/TestMeshing.cpp
+  scene/TestImprint.cpp
   radiosity/TestRadiosity.cpp
   radiosity/TestCluster.cpp
   radiosity/TestClosure.cpp

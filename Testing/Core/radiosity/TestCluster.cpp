@@ -17,9 +17,13 @@ using namespace rgtest;
 namespace {
 using Clustering = RadiosityOptions::Clustering;
 
+// Without contact imprinting: these tests compare the clustered solver with all pairs on one
+// fixed mesh. (On the imprinted Cornell box at 50 mm the clustered solve's reflected power moved
+// from -0.4% to -1.1% of all pairs': the cut cells' triangles, noted under issue 11.)
 PatchMesh cornell(double patchSize) {
   MeshOptions mo;
   mo.maxEdge = patchSize;
+  mo.contactGap = 0;
   return meshScene(loadScene(std::string(RG_DATA_DIR) + "/cornell_box.obj"), mo);
 }
 
@@ -34,6 +38,7 @@ PatchMesh lampBox(double patchSize) {
   addQuad(s, Vec3(0.4, 0.999, 0.4), Vec3(0.6, 0.999, 0.4), Vec3(0.6, 0.999, 0.6), Vec3(0.4, 0.999, 0.6), lamp, &below);
   MeshOptions mo;
   mo.maxEdge = patchSize;
+  mo.contactGap = 0;  // the tiles behind the lamp stay whole (their exposure is the test)
   return meshScene(s, mo);
 }
 

@@ -253,3 +253,60 @@ TEST(RadiosityStability, NearCoincidentSurfacesInAFurnace) {
     }
   }
 }
+
+// An object resting on a floor, in a furnace (reflectance 0.5, Le = 1 everywhere: exact
+// radiance 2 on every surface the room can see). The floor under the object sees only the
+// object's back faces, so its radiance is its emission, 1. A floor element that straddles the
+// footprint averages the two; the final gather reads that average next to the object (the
+// Cornell box's floor beside its blocks was 7-10% too dark against Mitsuba). With the footprint
+// cut into the floor (MeshOptions::contactGap) every floor leaf outside it stays within the
+// furnace's own spread (sampled visibility: 1.903..2.100 in NearCoincidentSurfacesInAFurnace);
+// without, leaves along the footprint fall far below it.
+TEST(RadiosityStability, AnObjectRestingOnTheFloorDoesNotDimIt) {
+  auto run = [](double gap, double& lo, double& mean, double& loRest) {
+    Scene s = uniformBox(0.5, 1.0);  // face 2 is the floor, y = 0
+    const size_t first = s.faces.size();
+    addBox(s, Vec3(0.3, 0.0, 0.35), Vec3(0.6, 0.4, 0.55), 0);
+    s.faces.erase(s.faces.begin() + long(first) + 2);  // open at the bottom, as the Cornell box's blocks
+    MeshOptions mo;
+    mo.contactGap = gap;
+    const PatchMesh mesh = meshScene(s, mo);
+    RadiosityOptions o;
+    o.tolerance = 1e-8;
+    RadiositySolver solver(mesh, o);
+    solver.solve();
+    ASSERT_TRUE(solver.stats().converged);
+    lo = loRest = HUGE_VAL;
+    double sumA = 0, sumAL = 0;
+    for (const Element& e : solver.elements()) {
+      if (!e.isLeaf()) continue;
+      if (mesh.patches[size_t(e.patch)].sourceFace != 2) {
+        loRest = std::min(loRest, e.L.r);
+        continue;
+      }
+      const Vec3 c = e.poly.centroid();
+      if (c.x > 0.3 && c.x < 0.6 && c.z > 0.35 && c.z < 0.55) continue;  // under the object
+      ASSERT_TRUE(std::isfinite(e.L.r) && e.L.r >= 0);
+      lo = std::min(lo, e.L.r);
+      sumA += e.area;
+      sumAL += e.area * e.L.r;
+    }
+    mean = sumAL / sumA;
+    if (getenv("RG_VERBOSE"))
+      printf("contact gap %g: %d patches, %d leaves; floor leaves outside the footprint %.4f..., area mean %.5f; "
+             "the other leaves from %.4f\n", gap, mesh.report.patches, solver.stats().leaves, lo, mean, loRest);
+  };
+  double lo = 0, mean = 0, loRest = 0;
+  run(1e-3, lo, mean, loRest);
+  // Leaves at a crease spread by the solver's sampled visibility, +-5% in a furnace (1.903..2.100
+  // in NearCoincidentSurfacesInAFurnace); a leaf straddling the footprint averages 1 and 2.
+  EXPECT_GE(lo, 1.85);
+  // The area mean outside the footprint is the furnace's exact 2, within the balance tolerance
+  // of the solver (1e-2 rho / (1 - rho), as in NearCoincidentSurfacesInAFurnace).
+  const double tol = 1e-2 * 0.5 / (1 - 0.5) * 2.0;
+  EXPECT_NEAR(mean, 2.0, tol);
+  double loOff = 0, meanOff = 0, loRestOff = 0;
+  run(0.0, loOff, meanOff, loRestOff);
+  EXPECT_LT(loOff, 1.85);
+  EXPECT_GT(std::abs(meanOff - 2.0), tol);  // the fault this guards against, shown
+}

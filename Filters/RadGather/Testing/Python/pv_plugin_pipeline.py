@@ -38,7 +38,7 @@ hierarchy = servermanager.Fetch(radiosity, idx=2)
 fd = leaves.GetFieldData()
 assert leaves.GetNumberOfCells() == fd.GetArray("Leaves").GetValue(0) > 1000
 assert hierarchy.GetNumberOfCells() == fd.GetArray("Elements").GetValue(0)
-assert fd.GetArray("Patches").GetValue(0) == 17
+assert fd.GetArray("Patches").GetValue(0) == 142  # 17, the floor and the ceiling cut (README, Contacts)
 img = servermanager.Fetch(gather)
 assert img.GetDimensions() == (rgutil.SIZE, rgutil.SIZE, 1)
 result = rgutil.compare(rgutil.image_arrays(img), rgutil.read_exr(baseline))

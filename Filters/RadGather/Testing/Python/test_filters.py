@@ -75,7 +75,10 @@ def test_reader_materials_and_camera(cornell):
 
 def test_mesher_patches(cornell):
     pd = cornell["mesher"].GetOutput()
-    assert pd.GetNumberOfCells() == 17  # one face triangulated into two (README)
+    # 16 faces, one triangulated into two, and the floor and the ceiling cut along the blocks'
+    # and the lamp's outlines (README, Contacts): 142; without the cut, 17.
+    assert pd.GetNumberOfCells() == 142
+    assert field(pd, "Imprinted")[0] == 2
     area = cell(pd, "Area")
     # The patches tile the input exactly: same total area (rounding only).
     src = cornell["reader"].GetOutput()
@@ -88,11 +91,17 @@ def test_mesher_patches(cornell):
     # the sum of the mesher's planar pieces agree to 1e-5 (1.3e-6 measured), not to rounding.
     assert area.sum() == pytest.approx(in_area, rel=1e-5)
     assert set(cell(pd, "SourceFace")) == set(range(16))
-    assert cell(pd, "Normals").shape == (17, 3)
-    # The paper-scale mesh of the README: --patch-size 95 -> 366 patches.
+    assert cell(pd, "Normals").shape == (142, 3)
+    plain = radgather.vtkRGMesher()
+    plain.SetInputConnection(cornell["reader"].GetOutputPort())
+    plain.SetContactGap(0)
+    plain.Update()
+    assert plain.GetOutput().GetNumberOfCells() == 17
+    # The paper-scale mesh of the README: --patch-size 95 --contact-gap 0 -> 366 patches.
     m = radgather.vtkRGMesher()
     m.SetInputConnection(cornell["reader"].GetOutputPort())
     m.SetPatchSize(95)
+    m.SetContactGap(0)
     m.Update()
     assert m.GetOutput().GetNumberOfCells() == 366
     assert cell(m.GetOutput(), "Area").sum() == pytest.approx(area.sum(), rel=1e-9)
