@@ -18,8 +18,9 @@ namespace {
 using Clustering = RadiosityOptions::Clustering;
 
 // Without contact imprinting: these tests compare the clustered solver with all pairs on one
-// fixed mesh. (On the imprinted Cornell box at 50 mm the clustered solve's reflected power moved
-// from -0.4% to -1.1% of all pairs': the cut cells' triangles, noted under issue 11.)
+// fixed mesh. (Uncut, at 50 mm, the clustered solve's reflected power is -0.27% of all pairs'; on
+// a first version of the cut mesh, a quality-refined triangulation since replaced by grid cells,
+// it was -1.12%: clustering over cut faces is to be checked, issue 11.)
 PatchMesh cornell(double patchSize) {
   MeshOptions mo;
   mo.maxEdge = patchSize;
