@@ -384,7 +384,7 @@ private:
   }
 
   // A face with contact segments. It is first cut into a grid of cells no larger than its
-  // shortest cut (within a quarter and a sixteenth of its size; non-convex faces by their
+  // shortest cut (between an eighth and a quarter of its size; non-convex faces by their
   // triangulation first), so that no element crosses the face: the constrained triangulation of
   // a cell and the cuts through it fans thin triangles from the cuts' ends, and a triangle as
   // long as the Cornell box's floor, read from beside the short block, was +50% too bright.
@@ -398,7 +398,7 @@ private:
     out_.report.contactEdges += static_cast<int>(cuts.size());
     double h = HUGE_VAL;
     for (const auto& [A, B] : cuts) h = std::min(h, std::sqrt(CGAL::squared_distance(A, B)));
-    h = std::clamp(h, radius / 4, radius / 2);  // radius: half the face's size, about
+    h = std::clamp(h, radius / 4, radius / 2);  // radius: the largest distance from the centroid
     auto to3 = [&](double x, double y) { return c + x * t + y * b; };
     auto to2 = [&](const Vec3& v) { return Point2(glm::dot(v - c, t), glm::dot(v - c, b)); };
     std::vector<Polygon> cells;
