@@ -18,9 +18,9 @@ namespace {
 using Clustering = RadiosityOptions::Clustering;
 
 // Without contact imprinting: these tests compare the clustered solver with all pairs on one
-// fixed mesh. (Uncut, at 50 mm, the clustered solve's reflected power is -0.27% of all pairs'; on
-// a first version of the cut mesh, a quality-refined triangulation since replaced by grid cells,
-// it was -1.12%: clustering over cut faces is to be checked, issue 11.)
+// fixed mesh. (At 50 mm the clustered solve's reflected power is -0.27% of all pairs' uncut and
+// -1.12% cut: the cut raises all pairs' by 0.86% (the floor beside the blocks no longer dimmed)
+// and leaves the clustered one where it was. Clustering over cut faces: issue 11.)
 PatchMesh cornell(double patchSize) {
   MeshOptions mo;
   mo.maxEdge = patchSize;
