@@ -14,6 +14,7 @@
 #include <cmath>
 #include <list>
 #include <memory>
+#include <unordered_map>
 
 namespace rg {
 namespace {
@@ -138,14 +139,12 @@ public:
     if (opt_.contactGap > 0 && std::isfinite(scale_) && std::isfinite(b.maxAbs())) {
       grid_ = std::make_unique<EdgeGrid>(s, b);
       faceNormal_.resize(s.faces.size(), Vec3(0.0));
-      facePoint_.resize(s.faces.size(), Vec3(0.0));
       for (size_t fi = 0; fi < s.faces.size(); ++fi) {
         std::vector<Vec3> p;
         for (int idx : s.faces[fi].vertices) p.push_back(s.vertices[idx]);
         const Vec3 nn = newell(p);
         const double l = glm::length(nn);
         if (l > 0 && std::isfinite(l)) faceNormal_[fi] = nn / l;
-        if (!p.empty()) facePoint_[fi] = p[0];
       }
     }
   }
@@ -169,7 +168,7 @@ private:
   double scale_;
   PatchMesh out_;
   std::unique_ptr<EdgeGrid> grid_;
-  std::vector<Vec3> faceNormal_, facePoint_;
+  std::vector<Vec3> faceNormal_;  ///< per input face, for the contact query (0 if degenerate)
 
   // The contact segments of face fi (plane through c with normal n, frame t, b; its projection
   // poly2, its radius `radius`): the edges of other faces with both ends within the contact gap
@@ -179,7 +178,7 @@ private:
   // polygon's interior. Left out: faces in the same plane (the other pieces of one surface),
   // faces at a shallow angle (the neighbours of a facet of a tessellated sphere), edges along the
   // polygon's boundary (a wall meeting the floor at its edge), and pieces shorter than 2% of the
-  // radius, whose footprints hide too little to matter and would grade the mesh down to them.
+  // radius, whose footprints hide too little to matter and would only cut slivers into the cells.
   std::vector<std::pair<Point2, Point2>> contacts(int fi, const Vec3& c, const Vec3& n, const Vec3& t,
                                                   const Vec3& b, const Polygon2& poly2,
                                                   const std::vector<Vec3>& p, double radius) const {
@@ -191,17 +190,23 @@ private:
     box.lo -= Vec3(gap);
     box.hi += Vec3(gap);
     std::vector<double> cutAt;
+    std::unordered_map<int, double> riseOf;  // per other face: its farthest vertex in front of the plane
+    auto rise = [&](int g) {
+      auto [it, fresh] = riseOf.try_emplace(g, -HUGE_VAL);
+      if (fresh)
+        for (int v : scene_.faces[size_t(g)].vertices)
+          it->second = std::max(it->second, glm::dot(scene_.vertices[size_t(v)] - c, n));
+      return it->second;
+    };
     grid_->query(box, fi, [&](const EdgeGrid::Edge& e) {
-      const Vec3& ng = faceNormal_[size_t(e.face)];
-      const double cosAngle = std::abs(glm::dot(ng, n));
-      if (cosAngle > 1 - 1e-9 && std::abs(glm::dot(facePoint_[size_t(e.face)] - c, n)) <= tiny)
-        return;  // the same surface
-      if (cosAngle > 1 - 1e-6 ? false : cosAngle > 0.866) return;  // shallow: under 30 degrees
+      const double cosAngle = std::abs(glm::dot(faceNormal_[size_t(e.face)], n));
+      const bool parallel = cosAngle > 1 - 1e-6;
+      const Vec3& onFace = scene_.vertices[size_t(scene_.faces[size_t(e.face)].vertices[0])];
+      if (cosAngle > 1 - 1e-9 && std::abs(glm::dot(onFace - c, n)) <= tiny) return;  // the same surface
+      if (!parallel && cosAngle > 0.866) return;  // shallow: under 30 degrees
       const double da = glm::dot(e.a - c, n), db = glm::dot(e.b - c, n);
       if (!(da >= -tiny && db >= -tiny && da <= gap && db <= gap)) return;
-      double rise = -HUGE_VAL;
-      for (int v : scene_.faces[size_t(e.face)].vertices) rise = std::max(rise, glm::dot(scene_.vertices[size_t(v)] - c, n));
-      if (!(rise > tiny)) return;  // behind the face, or in its plane
+      if (!(rise(e.face) > tiny)) return;  // behind the face, or in its plane
       const Point2 A(glm::dot(e.a - c, t), glm::dot(e.a - c, b)), B(glm::dot(e.b - c, t), glm::dot(e.b - c, b));
       const K::Vector_2 AB = B - A;
       const double len2 = AB.squared_length();

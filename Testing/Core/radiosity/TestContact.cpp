@@ -263,7 +263,7 @@ TEST(RadiosityStability, NearCoincidentSurfacesInAFurnace) {
 // furnace's own spread (sampled visibility: 1.903..2.100 in NearCoincidentSurfacesInAFurnace);
 // without, leaves along the footprint fall far below it.
 TEST(RadiosityStability, AnObjectRestingOnTheFloorDoesNotDimIt) {
-  auto run = [](double gap, double& lo, double& mean, double& loRest) {
+  auto run = [](double gap, double& lo, double& mean) {
     Scene s = uniformBox(0.5, 1.0);  // face 2 is the floor, y = 0
     const size_t first = s.faces.size();
     addBox(s, Vec3(0.3, 0.0, 0.35), Vec3(0.6, 0.4, 0.55), 0);
@@ -276,14 +276,10 @@ TEST(RadiosityStability, AnObjectRestingOnTheFloorDoesNotDimIt) {
     RadiositySolver solver(mesh, o);
     solver.solve();
     ASSERT_TRUE(solver.stats().converged);
-    lo = loRest = HUGE_VAL;
+    lo = HUGE_VAL;
     double sumA = 0, sumAL = 0;
     for (const Element& e : solver.elements()) {
-      if (!e.isLeaf()) continue;
-      if (mesh.patches[size_t(e.patch)].sourceFace != 2) {
-        loRest = std::min(loRest, e.L.r);
-        continue;
-      }
+      if (!e.isLeaf() || mesh.patches[size_t(e.patch)].sourceFace != 2) continue;
       const Vec3 c = e.poly.centroid();
       if (c.x > 0.3 && c.x < 0.6 && c.z > 0.35 && c.z < 0.55) continue;  // under the object
       ASSERT_TRUE(std::isfinite(e.L.r) && e.L.r >= 0);
@@ -293,11 +289,11 @@ TEST(RadiosityStability, AnObjectRestingOnTheFloorDoesNotDimIt) {
     }
     mean = sumAL / sumA;
     if (getenv("RG_VERBOSE"))
-      printf("contact gap %g: %d patches, %d leaves; floor leaves outside the footprint %.4f..., area mean %.5f; "
-             "the other leaves from %.4f\n", gap, mesh.report.patches, solver.stats().leaves, lo, mean, loRest);
+      printf("contact gap %g: %d patches, %d leaves; floor leaves outside the footprint %.4f..., area mean %.5f\n",
+             gap, mesh.report.patches, solver.stats().leaves, lo, mean);
   };
-  double lo = 0, mean = 0, loRest = 0;
-  run(1e-3, lo, mean, loRest);
+  double lo = 0, mean = 0;
+  run(1e-3, lo, mean);
   // Leaves at a crease spread by the solver's sampled visibility, +-5% in a furnace (1.903..2.100
   // in NearCoincidentSurfacesInAFurnace); a leaf straddling the footprint averages 1 and 2.
   EXPECT_GE(lo, 1.85);
@@ -305,8 +301,8 @@ TEST(RadiosityStability, AnObjectRestingOnTheFloorDoesNotDimIt) {
   // of the solver (1e-2 rho / (1 - rho), as in NearCoincidentSurfacesInAFurnace).
   const double tol = 1e-2 * 0.5 / (1 - 0.5) * 2.0;
   EXPECT_NEAR(mean, 2.0, tol);
-  double loOff = 0, meanOff = 0, loRestOff = 0;
-  run(0.0, loOff, meanOff, loRestOff);
+  double loOff = 0, meanOff = 0;
+  run(0.0, loOff, meanOff);
   EXPECT_LT(loOff, 1.85);
   EXPECT_GT(std::abs(meanOff - 2.0), tol);  // the fault this guards against, shown
 }
