@@ -575,19 +575,35 @@ void RadiositySolver::computeClosure() {
   struct Piece {
     int patch, link;
   };
-  tbb::enumerable_thread_specific<std::vector<Piece>> scratch;
+  ownFF_.resize(size_t(ne));
+  struct Scratch {
+    std::vector<Piece> pieces;
+    std::vector<std::pair<int32_t, double>> added;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<int>(0, ne, 64), [&](const tbb::blocked_range<int>& range) {
-    std::vector<Piece>& pieces = scratch.local();
+    Scratch& sc = scratch.local();
+    std::vector<Piece>& pieces = sc.pieces;
     for (int e = range.begin(); e < range.end(); ++e) {
       const Element& leaf = el[size_t(e)];
       if (!leaf.isLeaf() || leaf.parent < 0) continue;  // a patch's links are its own
+      // F(leaf -> source polygon), from the cache or evaluated (and then added to it).
+      auto& cache = ownFF_[size_t(e)];
+      sc.added.clear();
+      auto own = [&](int32_t key, const Polygon& source) {
+        auto it = std::lower_bound(cache.begin(), cache.end(), std::make_pair(key, -1.0));
+        if (it != cache.end() && it->first == key) return it->second;
+        const double o = formFactorPolygonPolygon(leaf.poly, source, opt_.quadOrder);
+        sc.added.emplace_back(key, o);
+        return o;
+      };
       pieces.clear();
       for (int a = e; a >= 0; a = el[size_t(a)].parent)
         for (int i = sol_.linkOffset_[size_t(a)]; i < sol_.linkOffset_[size_t(a) + 1]; ++i)
           if (!sol_.links_[size_t(i)].fromCluster()) pieces.push_back({el[size_t(sol_.links_[size_t(i)].source)].patch, i});
       std::sort(pieces.begin(), pieces.end(),
                 [](const Piece& x, const Piece& y) { return x.patch != y.patch ? x.patch < y.patch : x.link < y.link; });
-      double hier = 0, own = 0, num[2] = {0, 0}, den[2] = {0, 0};  // unweighted; weighted, per group
+      double hier = 0, ownSum = 0, num[2] = {0, 0}, den[2] = {0, 0};  // unweighted; weighted, per group
       for (size_t i = 0; i < pieces.size();) {
         size_t j = i;
         double area = 0, f = 0, fv = 0;
@@ -601,9 +617,9 @@ void RadiositySolver::computeClosure() {
         const int g = patch.Le.maxc() > 0;  // the group: emitting sources or the others
         hier += f;
         if (std::abs(area - patch.area) <= 1e-9 * patch.area) {
-          const double o = formFactorPolygonPolygon(leaf.poly, patch.poly, opt_.quadOrder);
+          const double o = own(pieces[i].patch, patch.poly);
           const double w = lit ? patch.L.sum() : 1.0;
-          own += o;
+          ownSum += o;
           if (f > 0) {
             num[g] += w * o * (fv / f);
             den[g] += w * fv;
@@ -611,16 +627,20 @@ void RadiositySolver::computeClosure() {
         } else {
           for (size_t k = i; k < j; ++k) {
             const Link& l = sol_.links_[size_t(pieces[k].link)];
-            const double o = formFactorPolygonPolygon(leaf.poly, el[size_t(l.source)].poly, opt_.quadOrder);
+            const double o = own(-1 - l.source, el[size_t(l.source)].poly);
             const double w = lit ? el[size_t(l.source)].L.sum() : 1.0;
-            own += o;
+            ownSum += o;
             num[g] += w * o * double(l.vis);
             den[g] += w * l.transport();
           }
         }
         i = j;
       }
-      if (hier > 0 && own > 0) raw[size_t(e)] = hier / own;
+      if (!sc.added.empty()) {
+        cache.insert(cache.end(), sc.added.begin(), sc.added.end());
+        std::sort(cache.begin(), cache.end());
+      }
+      if (hier > 0 && ownSum > 0) raw[size_t(e)] = hier / ownSum;
       for (int g = 0; g < 2; ++g)
         if (den[g] > 0 && num[g] > 0) scale[g][size_t(e)] = num[g] / den[g];
     }
@@ -772,6 +792,7 @@ void RadiositySolver::solve() {
       stats_.timeSolve += since(t);
     }
     sol_.buildIndex();
+    std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
     stats_.timeTotal = since(t0);
   });
   report(1.0, "done");

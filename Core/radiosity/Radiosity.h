@@ -168,6 +168,11 @@ private:
   /// Per element (leaves): own closure over hierarchical, for non-emitting and emitting element
   /// sources (empty: 1).
   std::vector<double> closureR_, closureE_;
+  /// Per element, the unoccluded form factors computeClosure evaluated on it, by source (a patch
+  /// p as p, a piece of a patch, element s, as -1 - s), sorted: they depend on geometry alone,
+  /// and a leaf keeps its sources' patches through later solves, so each pair is evaluated once
+  /// per solve() rather than once per solveSystem(). Freed when solve() ends.
+  std::vector<std::vector<std::pair<int32_t, double>>> ownFF_;
   /// Per patch (clustered solves): facing shadow-ray pairs with an end on it, and those unblocked.
   mutable std::vector<std::atomic<uint64_t>> exposurePairs_, exposureSeen_;
 };
