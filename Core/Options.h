@@ -52,7 +52,7 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
   v.number(OptionInfo{"min-area", "MinArea", "smallest element area, relative to the scene area", 0, 1},
            o.minAreaRel);
   v.number(OptionInfo{"vis-rays", "VisRays", "shadow rays per link", 1, 255}, o.visRays);
-  v.number(OptionInfo{"quad-order", "QuadOrder", "Gauss points per dimension for form factors", 1, 8}, o.quadOrder);
+  v.number(OptionInfo{"quad-order", "QuadOrder", "Gauss points per dimension for form factors (3 more, at most 8, for near pairs)", 1, 8}, o.quadOrder);
   v.choice(OptionInfo{"oracle", "Oracle", "refinement oracle: bfa (F*B*A) or spread"}, o.oracle,
            std::vector<std::pair<std::string, Oracle>>{{"bfa", Oracle::BFA}, {"spread", Oracle::Spread}});
   using Clustering = RadiosityOptions::Clustering;

@@ -15,23 +15,28 @@ DirectLight::DirectLight(const GatherKernel& k, int neeSumLimit) : k_(k) {
 }
 
 RGB DirectLight::estimate(const GatherPoint& p, SampleContext& c, const RGB& throughput) const {
+  // The sample's stratified light pair, if it has one, serves this point's emitters (each
+  // emitter's integral is a separate one, so they may share it); deeper points draw fresh.
+  const bool strat = c.light;
+  c.light = false;
   RGB direct(0.0);
   if (table_) {
     double pe = 0;
     int k = table_->sample(c.rng.uniform(), &pe);
-    if (k >= 0 && pe > 0) direct = light(p, emitters_[k], 1.0 / pe, throughput, c);
+    if (k >= 0 && pe > 0) direct = light(p, emitters_[k], 1.0 / pe, throughput, strat, c);
   } else {
-    for (int e : emitters_) direct += light(p, e, 1.0, throughput, c);
+    for (int e : emitters_) direct += light(p, e, 1.0, throughput, strat, c);
   }
   return direct;
 }
 
 // One solid-angle sample of emitter patch e's Le, weighted by w, with its shadow ray.
-RGB DirectLight::light(const GatherPoint& p, int e, double w, const RGB& throughput, SampleContext& c) const {
+RGB DirectLight::light(const GatherPoint& p, int e, double w, const RGB& throughput, bool strat,
+                       SampleContext& c) const {
   const Element& em = k_.elements()[e];
   SolidAngleSampler sa(p.x, em.poly);
   if (!sa.valid()) return RGB(0.0);
-  const double u1 = c.rng.uniform(), u2 = c.rng.uniform();
+  const double u1 = strat ? c.ul[0] : c.rng.uniform(), u2 = strat ? c.ul[1] : c.rng.uniform();
   Vec3 d = sa.sample(u1, u2);
   double cs = glm::dot(d, p.n);
   if (cs <= 0) return RGB(0.0);

@@ -17,7 +17,7 @@ public:
   RGB estimate(const GatherPoint& p, SampleContext& c, const RGB& throughput = RGB(1.0)) const;
 
 private:
-  RGB light(const GatherPoint& p, int e, double w, const RGB& throughput, SampleContext& c) const;
+  RGB light(const GatherPoint& p, int e, double w, const RGB& throughput, bool strat, SampleContext& c) const;
   const GatherKernel& k_;
   std::vector<int> emitters_;          ///< patches with emission
   std::unique_ptr<AliasTable> table_;  ///< emitters by power, when there are many

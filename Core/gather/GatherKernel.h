@@ -76,6 +76,11 @@ struct SampleContext {
   Rng& rng;
   RayCounts& rays;
   double u[2] = {0.5, 0.5};        ///< the sample's pair from the pixel's stratified set
+  /// A second stratified pair, for the first point's emitter samples (DirectLight), with its
+  /// own permutation: used once, by the first DirectLight::estimate of the sample (which
+  /// clears `light`); later bounces and contexts without it draw from rng.
+  double ul[2] = {0.5, 0.5};
+  bool light = false;
   int stratum = 0, strata = 1;     ///< stratifies the discrete choices over a pixel's samples
   HitCache* cache = nullptr;       ///< optional: samplers kept across samples at the same x
   ShadowBatch* batch = nullptr;    ///< optional: defer the shadow rays into packets

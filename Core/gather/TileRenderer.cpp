@@ -91,8 +91,8 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     const int tx = tile % tilesX, ty = tile / tilesX;
     RayCounts rays;
     HitCache cache;
-    std::vector<double> pix, dirs;
-    std::vector<int> order(N), dirOrder(N * K);
+    std::vector<double> pix, dirs, lights;
+    std::vector<int> order(N), dirOrder(N * K), lightOrder(N * K);
     for (int py = ty * T; py < std::min(H, (ty + 1) * T); ++py)
       for (int px = tx * T; px < std::min(W, (tx + 1) * T); ++px) {
         const uint64_t pixel = uint64_t(py) * uint64_t(W) + uint64_t(px);
@@ -108,6 +108,11 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
         // dark in the occluded room). So the pairs go through a permutation of their own.
         std::iota(dirOrder.begin(), dirOrder.end(), 0);
         shuffle(dirOrder, rng);
+        // The emitter samples (nee, mis) take a stratified pair too, with a third permutation,
+        // independent of the direction's and of the discrete stratum.
+        stratified2D(N * K, rng, lights);
+        std::iota(lightOrder.begin(), lightOrder.end(), 0);
+        shuffle(lightOrder, rng);
         PixelStats ps;
         for (int i = 0; i < N; ++i) {
           Vec3 d = cam.direction(px + pix[2 * i], py + pix[2 * i + 1]);
@@ -125,6 +130,9 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
               const int s = order[i];
               c.u[0] = dirs[2 * dirOrder[s]];
               c.u[1] = dirs[2 * dirOrder[s] + 1];
+              c.ul[0] = lights[2 * lightOrder[s]];
+              c.ul[1] = lights[2 * lightOrder[s] + 1];
+              c.light = true;
               c.stratum = s;
               c.strata = N;
               v = g.radiance(p, c);
@@ -142,6 +150,9 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
                 const int s = order[i] * K + k;
                 c.u[0] = dirs[2 * dirOrder[s]];
                 c.u[1] = dirs[2 * dirOrder[s] + 1];
+                c.ul[0] = lights[2 * lightOrder[s]];
+                c.ul[1] = lights[2 * lightOrder[s] + 1];
+                c.light = true;
                 c.stratum = s;
                 I += g.irradiance(p, c);
               }

@@ -86,6 +86,34 @@ double formFactorPolygonPolygon(const Polygon& r, const Polygon& s, int order) {
   return formFactorPolygonPolygon(r, s, order, a, b);
 }
 
+namespace {
+// Distance from x to the convex polygon p (its plane inside, else its nearest edge).
+double distanceToPolygon(const Vec3& x, const Polygon& p) {
+  const Vec3 n = p.normal();
+  const double h = glm::dot(x - p.v[0], n);
+  const Vec3 y = x - h * n;  // x projected onto the plane
+  bool inside = true;
+  double best = HUGE_VAL;
+  for (int i = 0; i < p.n; ++i) {
+    const Vec3& a = p.v[size_t(i)];
+    const Vec3& b = p.v[size_t((i + 1) % p.n)];
+    if (glm::dot(glm::cross(b - a, y - a), n) < 0) inside = false;
+    const Vec3 ab = b - a;
+    const double t = std::clamp(glm::dot(x - a, ab) / std::max(glm::dot(ab, ab), 1e-300), 0.0, 1.0);
+    const Vec3 d = x - (a + t * ab);
+    best = std::min(best, glm::dot(d, d));
+  }
+  return inside ? std::abs(h) : std::sqrt(best);
+}
+} // namespace
+
+int nearFieldOrder(const Polygon& r, const Polygon& s, int order) {
+  const Vec3 c = r.centroid();
+  double r2 = 0;
+  for (int i = 0; i < r.n; ++i) r2 = std::max(r2, glm::dot(r.v[size_t(i)] - c, r.v[size_t(i)] - c));
+  return distanceToPolygon(c, s) < 2 * std::sqrt(r2) ? std::min(8, order + 3) : order;
+}
+
 bool mayFaceEachOther(const Polygon& a, const Vec3& na, const Polygon& b, const Vec3& nb) {
   auto anyInFront = [](const Polygon& p, const Vec3& o, const Vec3& n) {
     double scale = 0;

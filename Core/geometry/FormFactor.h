@@ -25,6 +25,15 @@ double formFactorPolygonPolygon(const Polygon& receiver, const Polygon& source, 
 double formFactorPolygonPolygon(const Polygon& receiver, const Polygon& source, int order,
                                 double& fmin, double& fmax);
 
+/// The Gauss order to use for F(receiver -> source): `order`, raised by 3 (at most 8) when the
+/// receiver's centroid lies within twice the receiver's radius of the source. There the point
+/// form factor varies sharply over the receiver (logarithmically along a shared edge, steeply
+/// beside a thin source), and a low-order rule misses it: a wall leaf under a ceiling strip
+/// 1e-3 wide gets a form factor some percent off, and the closure correction, which compares
+/// the leaf's own form factors with its ancestors', turns that into lost power
+/// (RadiosityStability.GrazingEmitter: 1.1% of the balance at order 3 and eps 5e-5).
+int nearFieldOrder(const Polygon& receiver, const Polygon& source, int order);
+
 /// Can any point of b be seen from the front of a's plane and vice versa (a cheap,
 /// conservative test on the vertices)?
 bool mayFaceEachOther(const Polygon& a, const Vec3& na, const Polygon& b, const Vec3& nb);

@@ -286,7 +286,7 @@ void RadiositySolver::evaluateLink(Link& l) const {
   const Element& r = sol_.elements_[l.receiver];
   const Element& s = sol_.elements_[l.source];
   double fmin, fmax;
-  l.F = formFactorPolygonPolygon(r.poly, s.poly, opt_.quadOrder, fmin, fmax);
+  l.F = formFactorPolygonPolygon(r.poly, s.poly, nearFieldOrder(r.poly, s.poly, opt_.quadOrder), fmin, fmax);
   l.Fspread = static_cast<float>(fmax - fmin);
   if (!(l.F > 0)) { l.F = 0; l.vis = 0; l.cls = VisClass::Occluded; l.rays = 0; return; }
   if (l.cls == VisClass::Full && l.rays == 0) { l.vis = 1; return; }  // inherited from parent
@@ -593,7 +593,7 @@ void RadiositySolver::computeClosure() {
       auto own = [&](int32_t key, const Polygon& source) {
         auto it = std::lower_bound(cache.begin(), cache.end(), std::make_pair(key, -1.0));
         if (it != cache.end() && it->first == key) return it->second;
-        const double o = formFactorPolygonPolygon(leaf.poly, source, opt_.quadOrder);
+        const double o = formFactorPolygonPolygon(leaf.poly, source, nearFieldOrder(leaf.poly, source, opt_.quadOrder));
         sc.added.emplace_back(key, o);
         return o;
       };

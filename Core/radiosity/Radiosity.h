@@ -28,7 +28,9 @@ struct RadiosityOptions {
   /// the total emitted power (so eps is scale-free). With Oracle::BFA, dF = F (Hanrahan et al.'s
   /// brightness-weighted F*B*A); with Oracle::Spread, dF is the spread of the point form factor
   /// over the receiver for fully visible links and F for partly visible ones.
-  double eps = 2e-4;
+  /// The default, 5e-5, takes the final gather's bias floor on the Cornell box to about 0.9%
+  /// (2e-4: 1.4%; README, Hierarchical radiosity, "The default eps").
+  double eps = 5e-5;
   enum class Oracle { BFA, Spread } oracle = Oracle::BFA;
   /// Smallest element area, relative to the total scene area.
   double minAreaRel = 1e-5;

@@ -113,7 +113,7 @@
       <OutputPort name="Links" index="1"/>
       <OutputPort name="Hierarchy" index="2"/>
       <DoubleVectorProperty name="Eps" label="Refinement Eps" command="SetEps"
-                            number_of_elements="1" default_values="0.0002">
+                            number_of_elements="1" default_values="0.00005">
         <DoubleRangeDomain name="range" min="0.000001" max="0.01"/>
         <Documentation>Refine a link when its error estimate exceeds Eps times the total emitted
         power. Smaller is finer (2e-5: paper scale).</Documentation>

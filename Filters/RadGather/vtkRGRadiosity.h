@@ -41,7 +41,7 @@ public:
 
   ///@{
   /// Refine a link when its error estimate exceeds Eps times the total emitted power.
-  /// Default 2e-4.
+  /// Default 5e-5.
   vtkSetClampMacro(Eps, double, 1e-12, VTK_DOUBLE_MAX);
   vtkGetMacro(Eps, double);
   ///@}
@@ -123,7 +123,7 @@ protected:
   ~vtkRGRadiosity() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double Eps = 2e-4;
+  double Eps = 5e-5;
   int Oracle = ORACLE_BFA;
   int Clustering = CLUSTERING_AUTO;
   int Closure = CLOSURE_ON;

@@ -8,7 +8,7 @@ and makes the Mitsuba venv:
 Writes DIR (default out/study): report.md, study.json (every measurement, the machine, the
 versions, the commit), *.png plots, refs/ (cached Mitsuba references, keyed by a hash of the
 exported scene, camera, size and sample count) and runs/ (images kept for the report).
---quick is the CI smoke mode (small images, few samples; under 2 minutes on 2 cores).
+--quick is the CI smoke mode (small images, few samples, solves at eps 2e-4; under 2 minutes on 2 cores).
 --readme rewrites the README's study section and Benchmarks/results/study.png (full mode only).
 """
 import argparse
@@ -56,6 +56,7 @@ GATHER = [
     ("gouraud", ["--estimator", "gouraud"], 16),
 ]
 KEEP_SPP = 64  # images kept for the report's panels
+DEFAULT_EPS = 5e-5  # RadiosityOptions::eps
 
 
 def setting_args(kind, value):
@@ -122,6 +123,8 @@ class Study:
         """One end-to-end radgather process: wall time, peak memory, its stats and its image."""
         exr = os.path.join(self.out, "runs", tag + ".exr")
         js = os.path.join(self.out, "runs", tag + ".json")
+        if self.quick and "--eps" not in args:
+            args = args + ["--eps", "2e-4"]  # the smoke run: a coarser solve than the default's
         cmd = [self.radgather, "render", obj, "--out", exr, "--png", "none", "--stats", js, "--quiet",
                "--threads", str(self.threads), "--size", str(self.size), str(self.size)] + args
         t0 = time.perf_counter()
@@ -367,7 +370,7 @@ class Study:
             if "nee_noise_coeff" in r:
                 cands.append(("nee", setting_args(r["kind"], r["value"]), r["gather_bias_floor"], r["nee_noise_coeff"],
                               r["nee_render_s_per_spp"], r["wall_flat_s"]))
-        default = next((r for r in sweep if r["kind"] == "eps" and abs(r["value"] - 2e-4) < 1e-12), None)
+        default = next((r for r in sweep if r["kind"] == "eps" and abs(r["value"] - DEFAULT_EPS) < 1e-12), None)
         if default:
             for label in ("links B", "links D", "mis", "nee K2", "nee K3"):
                 pts = curves.get(label, [])

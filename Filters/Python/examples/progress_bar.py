@@ -15,7 +15,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
     ap.add_argument("--patch-size", type=float, default=0.0)
-    ap.add_argument("--eps", type=float, default=2e-4)
+    ap.add_argument("--eps", type=float, default=5e-5)
     ap.add_argument("--size", type=int, nargs=2, default=(256, 256))
     ap.add_argument("--spp", type=int, default=16)
     ap.add_argument("--estimator", default="links")

@@ -147,7 +147,23 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   ASSERT_EQ(mesh.patches.size(), 384u);
   RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
-  for (const auto& el : s.elements()) ASSERT_NEAR(el.L.r, expect, 1e-10 * expect);
+  // Each patch's row sum of form factors is its Gauss rule applied to sum_j F(x -> j) = 1, but
+  // near pairs take a higher order than far ones (nearFieldOrder), so the sum is 1 only to the
+  // far rule's error. The solution then lies between Le/(1 - rho r_min) and Le/(1 - rho r_max),
+  // and the row sums must stay within 1e-5 of 1.
+  double rmin = 1, rmax = 1;
+  for (int e = 0; e < int(s.elements().size()); ++e) {
+    double r = 0;
+    for (auto [l, end] = s.linksOf(e); l != end; ++l) r += l->transport();
+    rmin = std::min(rmin, r);
+    rmax = std::max(rmax, r);
+  }
+  EXPECT_NEAR(rmin, 1.0, 1e-5);
+  EXPECT_NEAR(rmax, 1.0, 1e-5);
+  for (const auto& el : s.elements()) {
+    ASSERT_GE(el.L.r, Le / (1 - rho * rmin) - 1e-10 * expect);
+    ASSERT_LE(el.L.r, Le / (1 - rho * rmax) + 1e-10 * expect);
+  }
   auto render = [&](const std::string& e, Method m, int spp) {
     GatherOptions o = opts(e, m);
     o.width = 24;
@@ -222,7 +238,9 @@ TEST(Gather, DeterministicAcrossThreadCounts) {
 // built once and shared by every sample, pixel and thread; a second render reuses them all.
 TEST(Gather, SamplingTablesAreBuiltOncePerLeaf) {
   PatchMesh mesh = meshScene(occludedScene());
-  RadiositySolver s(mesh, RadiosityOptions());
+  RadiosityOptions ro;
+  ro.eps = 2e-4;  // a coarse solution: far fewer leaves than the 16,384 samples, so reuse shows
+  RadiositySolver s(mesh, ro);
   s.solve();
   GatherOptions o = opts("links");
   o.width = 16;

@@ -53,10 +53,11 @@ double accurateFormFactor(const Polygon& r, const Polygon& s) {
 }  // namespace
 
 // The solution at the crease. With the closure correction, a floor leaf gathers exactly its own
-// order-3 quadrature of F(leaf -> B) (B's radiance is its emission, 1): L = 0.5 F_3(leaf -> B),
-// to rounding. That quadrature's error next to the shared edge (where the point form factor
-// has a d log d term) must stay within the 1e-2 column-closure defect stated for order 3 in
-// TestLights.cpp; it is computed here against an 8 x 8 x order-8 rule for every leaf.
+// quadrature of F(leaf -> B), patch by patch of B (order 3, or 6 for B's patches near the leaf:
+// nearFieldOrder; B's radiance is its emission, 1): L = 0.5 F_q(leaf -> B), to rounding. That
+// quadrature's error next to the shared edge (where the point form factor has a d log d term)
+// must stay within the 1e-2 column-closure defect stated in TestLights.cpp; it is computed here
+// against an 8 x 8 x order-8 rule for every leaf.
 TEST(RadiosityStability, CreaseLeavesAreTheirQuadratureOfTheExactFormFactor) {
   MeshOptions mo;
   mo.maxEdge = 0.25;
@@ -83,7 +84,11 @@ TEST(RadiosityStability, CreaseLeavesAreTheirQuadratureOfTheExactFormFactor) {
       EXPECT_NEAR(e.L.r, 1.0, 1e-12);
       continue;
     }
-    const double f3 = formFactorPolygonPolygon(e.poly, wall, o.quadOrder);
+    // The leaf's own rule for each of B's patches (a higher order for the near ones).
+    double f3 = 0;
+    for (const Patch& p : mesh.patches)
+      if (mesh.materials[size_t(p.material)].emission.r > 0)
+        f3 += formFactorPolygonPolygon(e.poly, p.poly, nearFieldOrder(e.poly, p.poly, o.quadOrder));
     const double exact = accurateFormFactor(e.poly, wall);
     EXPECT_NEAR(e.L.r, 0.5 * f3, 1e-9 * std::max(1.0, f3)) << "leaf at " << e.poly.centroid().x;
     const double q = std::abs(f3 / exact - 1);
@@ -97,7 +102,7 @@ TEST(RadiosityStability, CreaseLeavesAreTheirQuadratureOfTheExactFormFactor) {
   EXPECT_GE(checked, 16);
   EXPECT_GE(atEdge, 4);  // leaves touching the crease were checked
   if (getenv("RG_VERBOSE"))
-    printf("%d floor leaves (%d at the crease), worst order-3 quadrature error %.2e\n", checked, atEdge, worstQuad);
+    printf("%d floor leaves (%d at the crease), worst quadrature error %.2e\n", checked, atEdge, worstQuad);
 }
 
 // The gather at the crease: at 1e-6, 1e-3 and 0.1 from the shared edge, every estimator's

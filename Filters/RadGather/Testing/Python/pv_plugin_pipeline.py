@@ -27,7 +27,7 @@ reader = ns["RadGatherSceneReader"](FileName=scene)
 mesher = ns["RadGatherMesher"](Input=reader)
 assert mesher.PatchSize == 0.0
 radiosity = ns["RadGatherRadiosity"](Input=mesher)
-assert abs(radiosity.RefinementEps - 2e-4) < 1e-18 and radiosity.ShadowRaysPerLink == 16
+assert abs(radiosity.RefinementEps - 5e-5) < 1e-18 and radiosity.ShadowRaysPerLink == 16
 gather = ns["RadGatherFinalGather"](Hierarchy=OutputPort(radiosity, 2), Links=OutputPort(radiosity, 1))
 gather.Width, gather.Height, gather.SamplesPerPixel, gather.Seed = rgutil.SIZE, rgutil.SIZE, rgutil.SPP, 2
 assert gather.Estimator == "Next-event estimation", gather.Estimator  # drop-down text
