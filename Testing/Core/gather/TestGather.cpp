@@ -211,6 +211,47 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   }
 }
 
+// The emitter samples of a pixel are stratified (TileRenderer: a pair of their own). A floor
+// (rho 0.5) under a square lamp in an otherwise black box is lit only directly, and nothing
+// occludes it, so nee's pixel estimate is a smooth light-sampling integral. Independent samples
+// make the variance of the pixel mean equal to the reported stdErr^2 (per-sample variance / N):
+// over 32 x 32 pixels x 3 channels the ratio of the two seeds' measured variance to it is then
+// 1 within about 0.05 (chi-square). Stratified, it must fall far below: at most 0.5.
+TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
+  Scene sc;
+  const int black = addMaterial(sc, RGB(0.0), RGB(0.0), "black");
+  const int floor = addMaterial(sc, RGB(0.5), RGB(0.0), "floor");
+  const int lamp = addMaterial(sc, RGB(0.0), RGB(5.0), "lamp");
+  const int mats[6] = {black, black, floor, black, black, black};
+  sc = closedBox(1.0, Vec3(0.0), mats, sc);
+  const Vec3 below(0.5, 0.0, 0.5);
+  addQuad(sc, Vec3(0.3, 0.999, 0.3), Vec3(0.7, 0.999, 0.3), Vec3(0.7, 0.999, 0.7), Vec3(0.3, 0.999, 0.7), lamp, &below);
+  PatchMesh mesh = meshScene(sc);
+  RadiositySolver s(mesh, patchLevelFurnaceOptions());
+  s.solve();
+  double measured = 0, predicted = 0;
+  Image img[2];
+  for (int k = 0; k < 2; ++k) {
+    GatherOptions o = opts("nee");
+    o.camera.eye = Vec3(0.5, 0.8, 0.5);
+    o.camera.target = Vec3(0.5, 0.0, 0.5);
+    o.camera.up = Vec3(0, 0, 1);
+    o.camera.fovyDeg = 40;
+    o.width = o.height = 32;
+    o.spp = 64;
+    o.seed = 1 + k;
+    img[k] = Gatherer(s, o).render();
+  }
+  for (size_t i = 0; i < img[0].rgb.size(); ++i) {
+    const double d = double(img[0].rgb[i]) - img[1].rgb[i];
+    measured += 0.5 * d * d;
+    predicted += 0.5 * (double(img[0].stdErr[i]) * img[0].stdErr[i] + double(img[1].stdErr[i]) * img[1].stdErr[i]);
+  }
+  ASSERT_GT(predicted, 0);
+  if (getenv("RG_VERBOSE")) printf("measured / iid variance %.3f\n", measured / predicted);
+  EXPECT_LT(measured / predicted, 0.5);
+}
+
 // Same seed, same image, whatever the thread count; another seed changes it.
 TEST(Gather, DeterministicAcrossThreadCounts) {
   PatchMesh mesh = meshScene(occludedScene());
