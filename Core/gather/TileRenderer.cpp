@@ -14,14 +14,22 @@
 
 namespace rg {
 namespace {
-// n stratified 2D points in [0,1)^2: a jittered k x k grid when n = k^2, else Latin hypercube.
+// n stratified 2D points in [0,1)^2: a jittered grid when n has a fitting factorisation, else
+// Latin hypercube.
 void stratified2D(int n, Rng& rng, std::vector<double>& out) {
   out.resize(2 * size_t(n));
-  int k = static_cast<int>(std::lround(std::sqrt(double(n))));
-  if (k * k == n) {
+  // A jittered a x b grid, a the largest divisor of n up to sqrt(n), when the cells are at most
+  // 16 times as long as they are wide (n = 128: 8 x 16; a prime n has none). Latin hypercube
+  // samples (below) stratify each coordinate alone: at 128 and 512 spp nee's pixel noise on the
+  // Cornell box was 1.2x and 1.6x the square grids' of 64 and 256 spp scaled by 1/sqrt(2), and
+  // 512 spp was noisier than 256.
+  int a = static_cast<int>(std::floor(std::sqrt(double(n))));
+  while (a > 1 && n % a != 0) --a;
+  const int b = n / a;
+  if ((a > 1 || n == 1) && b <= 16 * a) {
     for (int i = 0; i < n; ++i) {
-      out[2 * i] = (i % k + rng.uniform()) / k;
-      out[2 * i + 1] = (i / k + rng.uniform()) / k;
+      out[2 * i] = (i % a + rng.uniform()) / a;
+      out[2 * i + 1] = (i / a + rng.uniform()) / b;
     }
     return;
   }
