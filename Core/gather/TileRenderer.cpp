@@ -121,6 +121,15 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
         stratified2D(N * K, rng, lights);
         std::iota(lightOrder.begin(), lightOrder.end(), 0);
         shuffle(lightOrder, rng);
+        // Gather sample s of the pixel: its direction pair, its light pair and its stratum.
+        auto take = [&](SampleContext& c, int s) {
+          c.u[0] = dirs[2 * dirOrder[s]];
+          c.u[1] = dirs[2 * dirOrder[s] + 1];
+          c.ul[0] = lights[2 * lightOrder[s]];
+          c.ul[1] = lights[2 * lightOrder[s] + 1];
+          c.light = true;
+          c.stratum = s;
+        };
         PixelStats ps;
         for (int i = 0; i < N; ++i) {
           Vec3 d = cam.direction(px + pix[2 * i], py + pix[2 * i + 1]);
@@ -135,13 +144,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
             p.n = el[p.leaf].normal;
             SampleContext c(rng, rays);
             if (K == 1 || g.isDisplay()) {
-              const int s = order[i];
-              c.u[0] = dirs[2 * dirOrder[s]];
-              c.u[1] = dirs[2 * dirOrder[s] + 1];
-              c.ul[0] = lights[2 * lightOrder[s]];
-              c.ul[1] = lights[2 * lightOrder[s] + 1];
-              c.light = true;
-              c.stratum = s;
+              take(c, order[i]);
               c.strata = N;
               v = g.radiance(p, c);
             } else {
@@ -155,13 +158,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
               c.strata = N * K;
               RGB I(0.0);
               for (int k = 0; k < K; ++k) {
-                const int s = order[i] * K + k;
-                c.u[0] = dirs[2 * dirOrder[s]];
-                c.u[1] = dirs[2 * dirOrder[s] + 1];
-                c.ul[0] = lights[2 * lightOrder[s]];
-                c.ul[1] = lights[2 * lightOrder[s] + 1];
-                c.light = true;
-                c.stratum = s;
+                take(c, order[i] * K + k);
                 I += g.irradiance(p, c);
               }
               kernel.flushShadows(batch);
