@@ -73,6 +73,7 @@ class Study:
         self.radgather = os.path.join(a.build, "bin", "radgather")
         self.threads = a.threads
         self.t_start = time.perf_counter()
+        self.solutions = {}
         os.makedirs(os.path.join(self.out, "runs"), exist_ok=True)
         os.makedirs(os.path.join(self.out, "refs"), exist_ok=True)
         self.J = {"schema": "radgather-study-1", "quick": self.quick, "size": [self.size, self.size],
@@ -119,14 +120,19 @@ class Study:
         self.J["date"] = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
 
     # ---------------------------------------------------------------- our renderer
-    def run(self, obj, args, tag, keep=False):
-        """One end-to-end radgather process: wall time, peak memory, its stats and its image."""
-        exr = os.path.join(self.out, "runs", tag + ".exr")
-        js = os.path.join(self.out, "runs", tag + ".json")
-        if self.quick and "--eps" not in args:
-            args = args + ["--eps", "2e-4"]  # the smoke run: a coarser solve than the default's
-        cmd = [self.radgather, "render", obj, "--out", exr, "--png", "none", "--stats", js, "--quiet",
-               "--threads", str(self.threads), "--size", str(self.size), str(self.size)] + args
+    SOLVER_OPTS = ("--eps", "--vis-rays", "--patch-size")
+
+    @staticmethod
+    def split_args(args):
+        """A run's arguments as (solver options, render options)."""
+        solver, render, i = [], [], 0
+        while i < len(args):
+            (solver if args[i] in Study.SOLVER_OPTS else render).extend(args[i:i + 2])
+            i += 2
+        return solver, render
+
+    def proc(self, cmd):
+        """One radgather process: wall time, peak RSS (MiB)."""
         t0 = time.perf_counter()
         p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         _, status, ru = os.wait4(p.pid, 0)
@@ -135,13 +141,56 @@ class Study:
         p.stderr.close()
         if os.waitstatus_to_exitcode(status) != 0:
             raise RuntimeError("%s failed:\n%s" % (" ".join(cmd), err))
+        return wall, ru.ru_maxrss / 1024.0
+
+    def solution(self, obj, solver_args):
+        """The scene solved once per solver setting (`radgather solve --solution`), kept while the
+        scene is measured: every gather run at that setting renders it. Its cost, load + mesh +
+        radiosity (not the writing of the .vtm), is added to each run's end-to-end time."""
+        key = (obj, tuple(solver_args))
+        if key not in self.solutions:
+            d = os.path.join(self.out, "runs", "solutions")
+            os.makedirs(d, exist_ok=True)
+            base = os.path.join(d, "s%d" % len(self.solutions))
+            cmd = [self.radgather, "solve", obj, "--out", "", "--solution", base + ".vtm", "--stats", base + ".json",
+                   "--quiet", "--threads", str(self.threads)] + solver_args
+            wall, rss = self.proc(cmd)
+            with open(base + ".json") as f:
+                st = json.load(f)
+            t = st["time_s"]
+            self.solutions[key] = {"vtm": base + ".vtm", "stats": st, "peak_rss_mib": rss, "process_wall_s": wall,
+                                   "solve_s": t["load"] + t["mesh"] + t["radiosity_total"]}
+        return self.solutions[key]
+
+    def drop_solutions(self):
+        self.solutions = {}
+        shutil.rmtree(os.path.join(self.out, "runs", "solutions"), ignore_errors=True)
+
+    def run(self, obj, args, tag, keep=False):
+        """One gather of the scene's solution at this run's solver setting: wall time end to end
+        (the solve's, plus the render process's without its reading of the solution), peak
+        memory, its stats and its image."""
+        exr = os.path.join(self.out, "runs", tag + ".exr")
+        js = os.path.join(self.out, "runs", tag + ".json")
+        if self.quick and "--eps" not in args:
+            args = args + ["--eps", "2e-4"]  # the smoke run: a coarser solve than the default's
+        solver_args, render_args = self.split_args(args)
+        sol = self.solution(obj, solver_args)
+        cmd = [self.radgather, "render", "--solution", sol["vtm"], "--out", exr, "--png", "none", "--stats", js,
+               "--quiet", "--threads", str(self.threads), "--size", str(self.size), str(self.size)] + render_args
+        wall, rss = self.proc(cmd)
         with open(js) as f:
             st = json.load(f)
         img = self.mts.read_exr(exr)
         if not keep:
             os.remove(exr)
-        g, r = st["gather"], st["radiosity"]
-        rec = {"wall_s": wall, "peak_rss_mib": ru.ru_maxrss / 1024.0, "time_s": st["time_s"],
+        g, r = st["gather"], sol["stats"]["radiosity"]
+        t = dict(st["time_s"])
+        t_read = t.pop("load")
+        for k in ("load", "mesh", "initial_links", "refine", "solve", "radiosity_total"):
+            t[k] = sol["stats"]["time_s"][k]
+        rec = {"wall_s": sol["solve_s"] + wall - t_read, "render_process_s": wall, "solution_read_s": t_read,
+               "peak_rss_mib": max(rss, sol["peak_rss_mib"]), "time_s": t,
                "spp": g["spp"], "hit_samples": g["hit_samples"], "rays": g["rays"],
                "rays_per_pixel": sum(g["rays"].values()) / float(self.size * self.size),
                "elements": r["elements"], "links": r["links"], "link_store_mib": r["link_store_bytes"] / 2**20,
@@ -448,6 +497,7 @@ class Study:
             S["gather"] = self.gather_curves(name, obj, ref)
             S["solver"] = self.solver_sweep(name, obj, ref, diag)
             self.analyse(name, obj, ref, S)
+            self.drop_solutions()
             self.J["scenes"][name] = S
             self.save()
         self.J["machinery"] = self.machinery()
@@ -469,6 +519,7 @@ class Study:
             ref = {"img": mts.read_exr(os.path.join(self.out, S["reference"]["dir"], "ref.exr")),
                    "mask": np.load(os.path.join(self.out, S["reference"]["dir"], "mask.npy")), "meta": S["reference"]}
             self.analyse(name, obj, ref, S)
+            self.drop_solutions()
         self.save()
         self.write_report()
 
