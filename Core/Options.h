@@ -108,6 +108,11 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
                       "of reading the solution there (0: never)",
                       0, 1e3},
            o.nearFactor);
+  v.number(OptionInfo{"control-terms", "ControlTerms",
+                      "nee: control variates for the hemisphere sample, from up to this many fully visible links "
+                      "per leaf (analytic, no ray; 0: none)",
+                      0, 1024},
+           o.controlTerms);
   v.choice(OptionInfo{"estimator", "Estimator", "final gather estimator (radgather estimators lists them)"},
            o.estimator, estimatorChoices());
   v.choice(OptionInfo{"method", "Method", "links estimator: A area, B solid angle, C cosine box, D analytic"},

@@ -52,6 +52,8 @@ void Gatherer::validate(const GatherOptions& o) {
     throw Error("bounces > 1 is implemented for the nee estimator only (got " + o.estimator + ")");
   if (o.nearFactor > 0 && findEstimator(o.estimator).name != std::string("nee"))
     throw Error("near-factor is implemented for the nee estimator only (got " + o.estimator + ")");
+  if (o.controlTerms > 0 && findEstimator(o.estimator).name != std::string("nee"))
+    throw Error("control-terms is implemented for the nee estimator only (got " + o.estimator + ")");
   if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))
     throw Error("samples per pixel times gather samples per hit must be at most 16777216");
   PinholeCamera check(o.camera, o.width, o.height);
@@ -64,7 +66,7 @@ Gatherer::Gatherer(const RadiositySolution& s, GatherOptions opt) : s_(s), opt_(
   validate(opt_);
   info_ = &findEstimator(opt_.estimator);
   opt_.estimator = info_->name;  // canonical spelling
-  kernel_ = std::make_unique<GatherKernel>(s_, opt_.occludedWeight, info_->indirectTables);
+  kernel_ = std::make_unique<GatherKernel>(s_, opt_.occludedWeight, info_->indirectTables, opt_.controlTerms);
   if (info_->make) estimator_ = info_->make(*kernel_, opt_);
   else display_ = info_->makeDisplay(*kernel_, opt_);
 }

@@ -73,6 +73,12 @@ struct GatherOptions {
   /// 0: never.
   double nearFactor = 0;
   static constexpr int kMaxNearBounces = 2;
+  /// nee: control variates for the hemisphere sample of L~ - L~e. Each leaf's table marks up
+  /// to this many of its fully visible links, those carrying the most indirect light first;
+  /// their sources' average L - Le, integrated analytically over their solid angles (Lambert,
+  /// no ray), is added, and subtracted again where the hemisphere ray meets them. Unbiased for
+  /// any choice of links; costs a Lambert contour per link per camera hit. 0: none.
+  int controlTerms = 0;
   Camera camera;
   std::function<bool(double)> progress;  ///< fraction done; return false to abort
 };

@@ -17,8 +17,8 @@ double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3&
 
 
 
-GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight, bool indirect)
-    : s_(s), occludedWeight_(occludedWeight), indirect_(indirect) {
+GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight, bool indirect, int controlTerms)
+    : s_(s), occludedWeight_(occludedWeight), indirect_(indirect), controlTerms_(controlTerms) {
   const auto& el = s_.elements();
   sampling_.resize(el.size());
   for (size_t i = 0; i < el.size(); ++i) {
@@ -102,7 +102,8 @@ const LinkTable& GatherKernel::table(int leaf) const {
   std::call_once(tableOnce_[leaf], [&] {
     auto t = std::make_unique<LinkTable>();
     const auto& el = s_.elements();
-    std::vector<double> w[4];
+    std::vector<double> w[4], F, Fvis;  // Fvis: F_j vis_j (the receiver's share, for the control's rest)
+    std::vector<RGB> Lind;              // L_j - Le_j (a cluster: its choice radiance)
     // The links of the leaf, its ancestors, and its patch's cluster ancestors: their sources
     // see every other patch exactly once.
     auto add = [&](const Link* b, const Link* e, bool toCluster) {
@@ -117,8 +118,10 @@ const LinkTable& GatherKernel::table(int leaf) const {
         RGB L;
         if (l->fromCluster()) {
           L = clusterChoiceRadiance(clusterOfRef(l->source), el[leaf].poly.centroid(), el[leaf].normal);
+          Lind.push_back(L);
         } else {
           L = el[l->source].L;
+          Lind.push_back(el[l->source].L - el[l->source].Le);
           if (indirect_)
             for (int c = 0; c < 3; ++c) L[c] = std::max(0.0, L[c] - el[l->source].Le[c]);
         }
@@ -129,6 +132,8 @@ const LinkTable& GatherKernel::table(int leaf) const {
           sum += wc;
         }
         w[3].push_back(sum);
+        F.push_back(l->F);
+        Fvis.push_back(l->F * double(l->vis) * share);
         t->entries.push_back({l->source, l->cls == VisClass::Full ? 1 : 0, {0, 0, 0, 0}, float(vw)});
       }
     };
@@ -157,8 +162,37 @@ const LinkTable& GatherKernel::table(int leaf) const {
         t->cells[c][i].alias = at.aliasOf(int(i));
       }
     }
+    if (controlTerms_ > 0) {
+      // The control links: fully visible element sources by the indirect light they carry.
+      std::vector<std::pair<double, int32_t>> by;
+      for (size_t i = 0; i < n; ++i) {
+        const LinkTable::Entry& e = t->entries[i];
+        if (!e.full || isClusterRef(e.source)) continue;
+        const Element& src = el[size_t(e.source)];
+        const double wi = F[i] * (src.L - src.Le).sum();
+        if (wi > 0) by.emplace_back(-wi, int32_t(i));
+      }
+      const size_t m = std::min(by.size(), size_t(controlTerms_));
+      std::partial_sort(by.begin(), by.begin() + long(m), by.end());
+      for (size_t k = 0; k < m; ++k) {
+        t->control.push_back(by[k].second);
+        t->entries[size_t(by[k].second)].control = 1;
+      }
+      // The rest's average L - Le over the directions its links carry, weighted by F vis (any
+      // constant keeps the estimator unbiased; a close one makes g follow L~ - L~e over the
+      // whole hemisphere, and an average stays within the range of the sources' values).
+      RGB rest(0.0);
+      double wRest = 0;
+      for (size_t i = 0; i < n; ++i)
+        if (!t->entries[i].control) {
+          rest += Lind[i] * Fvis[i];
+          wRest += Fvis[i];
+        }
+      if (wRest > 0) t->controlRest = rest * (1.0 / wRest);
+    }
     tablesBuilt_.fetch_add(1, std::memory_order_relaxed);
-    tableBytes_.fetch_add(n * (sizeof(LinkTable::Entry) + 4 * sizeof(LinkTable::Cell) + 2 * sizeof(int32_t)),
+    tableBytes_.fetch_add(n * (sizeof(LinkTable::Entry) + 4 * sizeof(LinkTable::Cell) + 2 * sizeof(int32_t)) +
+                              t->control.size() * sizeof(int32_t),
                           std::memory_order_relaxed);
     tables_[leaf] = std::move(t);
   });
@@ -190,6 +224,28 @@ RGB GatherKernel::analyticTerm(const Vec3& x, const Vec3& n, int j) const {
   RGB sum(0.0);
   for (int k = 0; k < 4; ++k) sum += analyticTerm(x, n, el[j].firstChild + k);
   return sum;
+}
+
+RGB GatherKernel::controlIntegral(const GatherPoint& p, const LinkTable& tb) const {
+  const auto& el = s_.elements();
+  RGB sum(0.0);
+  double psa = 0;
+  for (int32_t i : tb.control) {
+    const Element& src = el[size_t(tb.entries[size_t(i)].source)];
+    const double w = projectedSolidAngle(p.x, p.n, src.poly);
+    sum += (src.L - src.Le) * w;
+    psa += w;
+  }
+  return sum + tb.controlRest * std::max(0.0, kPi - psa);
+}
+
+RGB GatherKernel::controlValue(const LinkTable& tb, int leaf) const {
+  const auto& el = s_.elements();
+  for (int a = leaf; a >= 0; a = el[size_t(a)].parent) {
+    const int e = tb.findSource(a);
+    if (e >= 0) return tb.entries[size_t(e)].control ? el[size_t(a)].L - el[size_t(a)].Le : tb.controlRest;
+  }
+  return tb.controlRest;  // a miss, a back face, or a cluster link (never a control link)
 }
 
 RGB GatherKernel::analyticIrradiance(const Vec3& x, int leaf) const {

@@ -54,9 +54,12 @@ struct HitCache {
   SolidAngleSampler sa[kSlots];
   CosineBoxSampler cb[kSlots];
   double cbPsa[kSlots];
+  bool controlDone = false;  ///< nee's control-variate integral at x (GatherOptions::controlTerms)
+  RGB control{0.0};
   HitCache() { reset(); }
   void reset() {
     for (int i = 0; i < kSlots; ++i) saKey[i] = cbKey[i] = -1;
+    controlDone = false;
   }
 };
 
@@ -95,6 +98,7 @@ struct LinkTable {
     int32_t full;     // the link is proven fully visible
     double pmf[4];    // channel 0..2 and summed-channel probabilities of choosing this entry
     float vis;        // the visibility weight of the choice (the defensive one if found occluded)
+    uint8_t control = 0;  // one of the control-variate links (GatherKernel's controlTerms)
   };
   struct Cell {
     double keep;    // Vose: keep this bin with this probability, else take alias
@@ -105,6 +109,12 @@ struct LinkTable {
   std::vector<Cell> cells[4];  // alias tables: channels 0..2 and 3 = summed channels
   bool empty[4] = {true, true, true, true};
   RGB P;                       // sum_j F_j vis_j L_j^c
+  /// The control-variate links (entries, at most GatherKernel's controlTerms): fully visible
+  /// element sources, those carrying the most indirect light F_pj (L_j - Le_j) first.
+  std::vector<int32_t> control;
+  /// The control's constant over the rest of the hemisphere (every direction whose link is not
+  /// a control link, misses included): the table's estimate of the rest's average L - Le.
+  RGB controlRest{0.0};
   /// The entry whose source is element s, or -1.
   int findSource(int s) const {
     auto it = std::lower_bound(bySource.begin(), bySource.end(), std::make_pair(int32_t(s), int32_t(-1)));
@@ -132,7 +142,8 @@ public:
   /// to F*L (keeps link importance sampling unbiased if the solver's rays missed a gap).
   /// indirect: the tables weigh links by L_j - Le_j instead of L_j (for estimators that sample
   /// the emitters apart).
-  GatherKernel(const RadiositySolution& s, double occludedWeight, bool indirect = false);
+  /// controlTerms: the number of control-variate links each table marks (LinkTable::control).
+  GatherKernel(const RadiositySolution& s, double occludedWeight, bool indirect = false, int controlTerms = 0);
   ~GatherKernel();
 
   const RadiositySolution& solution() const { return s_; }
@@ -156,6 +167,15 @@ public:
   /// Sum over source's leaf descendants k of L_k * projectedSolidAngle(x -> k): the exact value
   /// of integral_{A_source} L~ G dA_y / 1 when the source is fully visible from x.
   RGB analyticTerm(const Vec3& x, const Vec3& n, int source) const;
+  /// The control variate of a cosine-hemisphere sample of L~ - L~e at p: g = L_j - Le_j
+  /// (the source element's average) over the solid angle Omega_j of each control link j of p's
+  /// table, and the constant LinkTable::controlRest over the rest of the hemisphere. The Omega_j
+  /// are disjoint (the sources are fully visible), so controlIntegral, the integral of g cos dw,
+  /// is exact: sum_j g_j psa_j + rest (pi - sum_j psa_j), by Lambert's formula with no ray.
+  /// controlValue is g at a hit on leaf `leaf` (the one link that carries it decides; leaf -1:
+  /// a miss or a back face, where g is the rest's constant).
+  RGB controlIntegral(const GatherPoint& p, const LinkTable& tb) const;
+  RGB controlValue(const LinkTable& tb, int leaf) const;
   /// The exact I(x) when every link of the leaf (and its ancestors) is fully visible.
   RGB analyticIrradiance(const Vec3& x, int leaf) const;
   /// L~ where the direction dir from x meets source's plane, located among its leaves; t
@@ -212,6 +232,7 @@ private:
   const RadiositySolution& s_;
   double occludedWeight_;
   bool indirect_;
+  int controlTerms_;
   mutable std::vector<std::unique_ptr<LinkTable>> tables_;
   mutable std::unique_ptr<std::once_flag[]> tableOnce_;
   mutable std::atomic<uint64_t> tablesBuilt_{0};

@@ -11,17 +11,35 @@ namespace {
 class NextEvent final : public IrradianceEstimator {
 public:
   NextEvent(const GatherKernel& k, const GatherOptions& o)
-      : k_(k), direct_(k, o.neeSumLimit), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor) {}
+      : k_(k), direct_(k, o.neeSumLimit), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor),
+        control_(o.controlTerms > 0) {}
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     RGB direct = direct_.estimate(p, c);
-    if (bounces_ <= 1 && near2_ <= 0) return direct + k_.cosineGather(p, c, true);
+    if (bounces_ <= 1 && near2_ <= 0 && !control_) return direct + k_.cosineGather(p, c, true);
+    // With control variates: + integral of g cos dw (exact) - pi g(y) at the hit, g constant
+    // on the solid angle of each control link (GatherKernel::controlIntegral).
+    const LinkTable* tb = control_ ? &k_.table(p.leaf) : nullptr;
+    RGB cv(0.0);
+    if (tb) {
+      if (c.cache && c.cache->controlDone) {
+        cv = c.cache->control;
+      } else {
+        cv = k_.controlIntegral(p, *tb);
+        if (c.cache) {
+          c.cache->control = cv;
+          c.cache->controlDone = true;
+        }
+      }
+    }
     GatherPoint q;
-    if (!k_.traceCosine(p, c.u[0], c.u[1], c, q)) return direct;
+    const bool hit = k_.traceCosine(p, c.u[0], c.u[1], c, q);
+    if (tb) cv = cv - k_.controlValue(*tb, hit ? q.leaf : -1) * kPi;
+    if (!hit) return direct + cv;
     const Element& e = k_.elements()[q.leaf];
-    if (bounces_ > 1) return direct + further(q, e.rho, 2, 0, c);
-    if (near(p, q, e)) return direct + further(q, e.rho, 2, 1, c);
-    return direct + (e.L - e.Le) * kPi;
+    if (bounces_ > 1) return direct + cv + further(q, e.rho, 2, 0, c);
+    if (near(p, q, e)) return direct + cv + further(q, e.rho, 2, 1, c);
+    return direct + cv + (e.L - e.Le) * kPi;
   }
 
 private:
@@ -55,6 +73,7 @@ private:
   DirectLight direct_;
   int bounces_;
   double near2_;
+  bool control_;
 };
 std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {
   return std::make_unique<NextEvent>(k, o);

@@ -187,6 +187,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"mis_hemisphere", go.misHemisphere},
                  {"bounces", go.bounces},
                  {"near_factor", go.nearFactor},
+                 {"control_terms", go.controlTerms},
                  {"seed", go.seed},
                  {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
                  {"rays_per_sample", gs.raysPerSample()},

@@ -297,6 +297,13 @@
           where a constant element's average differs most from the radiance it is seen at
           (0: never).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ControlTerms" label="Control Variates (NEE)" command="SetControlTerms"
+                         number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="1024"/>
+        <Documentation>Next-event estimation: control variates for the hemisphere sample. Up to
+          this many fully visible links per element, those carrying the most indirect light, are
+          integrated analytically and subtracted where the hemisphere ray meets them (0: none).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1" max="256"/>

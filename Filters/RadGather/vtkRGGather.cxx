@@ -163,6 +163,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.misHemisphere = this->MisHemisphere;
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
+    go.controlTerms = this->ControlTerms;
     if (this->Camera)
     {
       double v[3];
@@ -210,6 +211,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
+     << indent << "ControlTerms: " << this->ControlTerms << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "LinkCandidates: " << this->LinkCandidates << "\n"
      << indent << "Seed: " << this->Seed << "\n"

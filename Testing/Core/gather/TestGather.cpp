@@ -96,8 +96,9 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
   ASSERT_GT(s.stats().linksPartial, 0);
   const int floor = 2;  // y = 0 face
   const Vec3 points[3] = {Vec3(0.5, 0.0, 0.5), Vec3(0.25, 0.0, 0.6), Vec3(0.1, 0.0, 0.1)};
-  struct Cfg { std::string e; Method m; ColourMode c; int M, candidates = 0; };
+  struct Cfg { std::string e; Method m; ColourMode c; int M, candidates = 0, control = 0; };
   const Cfg cfgs[] = {
+      {"nee", Method::B, ColourMode::Sum, 100000, 0, 16},
       {"links", Method::B, ColourMode::Balance, 100000, 8},
       {"links", Method::D, ColourMode::Sum, 100000, 8},
       {"hemisphere", Method::B, ColourMode::Sum, 400000},
@@ -116,11 +117,12 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
     for (const Cfg& c : cfgs) {
       GatherOptions go = opts(c.e, c.m, c.c);
       go.linkCandidates = c.candidates;
+      go.controlTerms = c.control;
       Gatherer g(s, go);
       Estimate e = sampleMany(g, x, leaf, c.M, 2);
       if (getenv("RG_VERBOSE"))
-        printf("%-12s %s %-8s M=%d at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
-               methodName(c.m), colourName(c.c), c.candidates, x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
+        printf("%-12s %s %-8s M=%d cv=%d at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
+               methodName(c.m), colourName(c.c), c.candidates, c.control, x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(e.mean[ch], r.mean[ch], 5 * std::hypot(e.se[ch], r.se[ch]))
             << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " at ("
@@ -253,6 +255,60 @@ TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
 }
 
 // Same seed, same image, whatever the thread count; another seed changes it.
+// nee's control variate (GatherOptions::controlTerms): g is L_j - Le_j of the control link j's
+// source over its solid angle, found at a hit by the one link that carries it. At leaves all over
+// the Cornell box, the cosine-hemisphere estimate of pi g at the hits must equal the analytic
+// integral of g cos dw (Lambert); summed over the points, with the integral 1% off it must not.
+TEST(Gather, ControlVariateIntegralMatchesItsHemisphereEstimate) {
+  PatchMesh mesh = meshScene(loadScene(RG_DATA_DIR "/cornell_box.obj"));
+  RadiosityOptions ro;
+  ro.eps = 2e-4;
+  RadiositySolver s(mesh, ro);
+  s.solve();
+  GatherOptions o = opts("nee");
+  o.controlTerms = 16;
+  Gatherer g(s, o);
+  const GatherKernel& k = g.kernel();
+  const auto& el = k.elements();
+  Rng rng(5, 7);
+  RayCounts rays;
+  double sumA = 0, sumEst = 0, var = 0;
+  int points = 0;
+  for (int tries = 0; points < 24 && tries < 10000; ++tries) {
+    const int leaf = int(rng.next() % uint32_t(el.size()));
+    if (!el[leaf].isLeaf() || !el[leaf].Le.isBlack()) continue;
+    const LinkTable& tb = k.table(leaf);
+    if (tb.control.empty()) continue;
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+    const Polygon& poly = el[leaf].poly;
+    const GatherPoint p{poly.v[0] + b1 * (poly.v[1] - poly.v[0]) + b2 * (poly.v[2] - poly.v[0]), el[leaf].normal, leaf};
+    const double A = k.controlIntegral(p, tb).sum();
+    ASSERT_GT(A, 0);
+    const int M = 40000;
+    double s1 = 0, s2 = 0;
+    for (int i = 0; i < M; ++i) {
+      SampleContext c(rng, rays);
+      GatherKernel::CosineHit h;
+      const double u1 = rng.uniform(), u2 = rng.uniform();
+      const double v = kPi * k.controlValue(tb, k.castCosine(p, u1, u2, c, h) ? k.locateLeaf(h.prim, h.y) : -1).sum();
+      s1 += v;
+      s2 += v * v;
+    }
+    const double mean = s1 / M, se2 = std::max(0.0, s2 / M - mean * mean) / M;
+    EXPECT_NEAR(mean, A, 5 * std::sqrt(se2) + 1e-9 * A) << "leaf " << leaf;
+    sumA += A;
+    sumEst += mean;
+    var += se2;
+    ++points;
+  }
+  ASSERT_EQ(points, 24);
+  const double z = (sumEst - sumA) / std::sqrt(var), zOff = (sumEst - 1.01 * sumA) / std::sqrt(var);
+  if (getenv("RG_VERBOSE")) printf("control variate: sum %.6g vs %.6g, z %.2f; integral 1%% off: z %.2f\n", sumEst, sumA, z, zOff);
+  EXPECT_LT(std::abs(z), 4.5);
+  EXPECT_GT(std::abs(zOff), 4.5) << "too few samples to see the integral 1% off";
+}
+
 TEST(Gather, DeterministicAcrossThreadCounts) {
   PatchMesh mesh = meshScene(occludedScene());
   RadiositySolver s(mesh, RadiosityOptions());
@@ -569,10 +625,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   if (getenv("RG_VERBOSE"))
     printf("%d patches, %d links, %d from clusters\n", s.stats().patches, s.stats().links, s.stats().clusterLinks);
   auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
-                    uint64_t seed, int maxRejection = 16, int candidates = 0) {
+                    uint64_t seed, int maxRejection = 16, int candidates = 0, int control = 0) {
     GatherOptions o = opts(e, m, c);
     o.maxRejection = maxRejection;
     o.linkCandidates = candidates;
+    o.controlTerms = control;
     o.camera = cam;
     o.width = o.height = size;
     o.spp = spp;
@@ -603,8 +660,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // method-B draw, and the image must still agree (the fall-back is unbiased only if it is
   // taken exactly when no try hit).
   // And the link choice resampled from 8 candidates by point contribution (linkCandidates).
-  struct Cfg { std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0; };
+  // nee with control variates (controlTerms) shares the reference's samples at K = 1, so the
+  // difference is the control's own: its analytic integral minus its value at the hits.
+  struct Cfg { std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0, control = 0; };
   const Cfg cfgs[] = {
+      {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 16}, {"nee", Method::B, ColourMode::Sum, 64, 4, 16, 0, 64},
       {"links", Method::C, ColourMode::Balance, 64, 1, 1},
       {"links", Method::B, ColourMode::Balance, 64, 1, 16, 8},
       {"links", Method::A, ColourMode::Balance, 64, 1}, {"links", Method::B, ColourMode::Balance, 64, 1},
@@ -615,11 +675,12 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
       {"mis", Method::B, ColourMode::Sum, 64, 4},
   };
   for (const Cfg& c : cfgs) {
-    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates);
+    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates, c.control);
     const Agreement a = compareImages(img, ref);
     if (getenv("RG_VERBOSE"))
-      printf("%-12s %s %-8s K=%d tries=%d M=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(), methodName(c.m),
-             colourName(c.c), c.K, c.maxRejection, c.candidates, 100 * a.relDiff, 100 * a.relSe, a.z);
+      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(),
+             methodName(c.m), colourName(c.c), c.K, c.maxRejection, c.candidates, c.control, 100 * a.relDiff,
+             100 * a.relSe, a.z);
     // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
     EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
                                   << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";
