@@ -59,6 +59,13 @@ struct GatherOptions {
   /// Next-event estimation sums over all emitter patches up to this many; with more, each
   /// sample picks one emitter with probability proportional to its power.
   int neeSumLimit = 8;
+  /// nee, mis: an emitter patch is sampled uniformly in area, not in solid angle, where x is
+  /// farther from its centroid than this times its radius (the largest centroid-to-vertex
+  /// distance). Both are unbiased; from afar their densities differ little over the patch, and
+  /// the solid-angle samplers cost more than a ray. 0: always by solid angle. 2: measured at
+  /// 256^2, 64 spp, the same per-pixel noise as solid angle to 3 digits (Cornell box 6.00%,
+  /// occluded room 1.81%) with nee's render 1.6x and 1.7x faster.
+  double lightAreaBeyond = 2;
   /// mis: the probability of the cosine-hemisphere strategy (else link importance, method B);
   /// the balance heuristic bounds every sample's weight by pi L~ / misHemisphere.
   double misHemisphere = 0.5;

@@ -28,7 +28,7 @@ namespace {
 class LinkMis final : public IrradianceEstimator {
 public:
   LinkMis(const GatherKernel& k, const GatherOptions& o)
-      : k_(k), direct_(k, o.neeSumLimit), colour_(o.colour), a_(o.misHemisphere) {}
+      : k_(k), direct_(k, o.neeSumLimit, o.lightAreaBeyond), colour_(o.colour), a_(o.misHemisphere) {}
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     const RGB direct = direct_.estimate(p, c);

@@ -11,7 +11,7 @@ namespace {
 class NextEvent final : public IrradianceEstimator {
 public:
   NextEvent(const GatherKernel& k, const GatherOptions& o)
-      : k_(k), direct_(k, o.neeSumLimit), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor),
+      : k_(k), direct_(k, o.neeSumLimit, o.lightAreaBeyond), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor),
         control_(o.controlTerms > 0) {}
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {

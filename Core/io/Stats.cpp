@@ -182,6 +182,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"hit_samples", go.hitSamples},
                  {"max_rejection", go.maxRejection},
                  {"nee_sum_limit", go.neeSumLimit},
+                 {"light_area_beyond", go.lightAreaBeyond},
                  {"occluded_weight", go.occludedWeight},
                  {"link_candidates", go.linkCandidates},
                  {"mis_hemisphere", go.misHemisphere},

@@ -297,6 +297,14 @@
           where a constant element's average differs most from the radiance it is seen at
           (0: never).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="LightAreaBeyond" label="Light By Area Beyond (NEE, MIS)"
+                            command="SetLightAreaBeyond" number_of_elements="1" default_values="2">
+        <DoubleRangeDomain name="range" min="0" max="1000000"/>
+        <Documentation>Next-event estimation and MIS: an emitter patch is sampled uniformly in
+          area rather than in solid angle where the point is farther from its centre than this
+          many of its radii. Both are unbiased; area samples are cheaper (0: always by solid
+          angle; default 2).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="ControlTerms" label="Control Variates (NEE)" command="SetControlTerms"
                          number_of_elements="1" default_values="0">
         <IntRangeDomain name="range" min="0" max="1024"/>

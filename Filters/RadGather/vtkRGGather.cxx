@@ -164,6 +164,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
     go.controlTerms = this->ControlTerms;
+    go.lightAreaBeyond = this->LightAreaBeyond;
     if (this->Camera)
     {
       double v[3];
@@ -212,6 +213,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
      << indent << "ControlTerms: " << this->ControlTerms << "\n"
+     << indent << "LightAreaBeyond: " << this->LightAreaBeyond << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "LinkCandidates: " << this->LinkCandidates << "\n"
      << indent << "Seed: " << this->Seed << "\n"

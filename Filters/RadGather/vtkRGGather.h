@@ -160,6 +160,10 @@ public:
   /// instead of reading the radiosity solution there (0: never).
   vtkSetClampMacro(NearFactor, double, 0.0, 1000.0);
   vtkGetMacro(NearFactor, double);
+  /// nee, mis: sample an emitter by area, not solid angle, beyond this many of its radii
+  /// (0: never; default 2).
+  vtkSetClampMacro(LightAreaBeyond, double, 0.0, 1e6);
+  vtkGetMacro(LightAreaBeyond, double);
   /// nee: control variates for the hemisphere sample from up to this many fully visible links
   /// per leaf, integrated analytically (0: none).
   vtkSetClampMacro(ControlTerms, int, 0, 1024);
@@ -219,6 +223,7 @@ protected:
   int Bounces = 1;
   double NearFactor = 0.0;
   int ControlTerms = 0;
+  double LightAreaBeyond = 2.0;
   // rg::Camera's defaults (no scene's in particular).
   double Eye[3] = { 0.0, 0.0, 0.0 };
   double Target[3] = { 0.0, 0.0, 1.0 };

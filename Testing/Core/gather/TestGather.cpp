@@ -96,9 +96,12 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
   ASSERT_GT(s.stats().linksPartial, 0);
   const int floor = 2;  // y = 0 face
   const Vec3 points[3] = {Vec3(0.5, 0.0, 0.5), Vec3(0.25, 0.0, 0.6), Vec3(0.1, 0.0, 0.1)};
-  struct Cfg { std::string e; Method m; ColourMode c; int M, candidates = 0, control = 0; };
+  // nee and mis also with their emitters by solid angle only (lightAreaBeyond 0; default 2).
+  struct Cfg { std::string e; Method m; ColourMode c; int M, candidates = 0, control = 0; double areaBeyond = 2; };
   const Cfg cfgs[] = {
       {"nee", Method::B, ColourMode::Sum, 100000, 0, 16},
+      {"nee", Method::B, ColourMode::Sum, 100000, 0, 0, 0.0},
+      {"mis", Method::B, ColourMode::Balance, 100000, 0, 0, 0.0},
       {"links", Method::B, ColourMode::Balance, 100000, 8},
       {"links", Method::D, ColourMode::Sum, 100000, 8},
       {"hemisphere", Method::B, ColourMode::Sum, 400000},
@@ -118,6 +121,7 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
       GatherOptions go = opts(c.e, c.m, c.c);
       go.linkCandidates = c.candidates;
       go.controlTerms = c.control;
+      go.lightAreaBeyond = c.areaBeyond;
       Gatherer g(s, go);
       Estimate e = sampleMany(g, x, leaf, c.M, 2);
       if (getenv("RG_VERBOSE"))
@@ -218,7 +222,9 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
 // occludes it, so nee's pixel estimate is a smooth light-sampling integral. Independent samples
 // make the variance of the pixel mean equal to the reported stdErr^2 (per-sample variance / N):
 // over 32 x 32 pixels x 3 channels the ratio of the two seeds' measured variance to it is then
-// 1 within about 0.05 (chi-square). Stratified, it must fall far below: at most 0.5.
+// 1 within about 0.05 (chi-square). Stratified, it must fall far below: at most 0.5. The same
+// with the lamp sampled by area (lightAreaBeyond 2: the floor is 3.5 lamp radii away or more),
+// whose parallelogram map keeps the pair's strata.
 TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
   Scene sc;
   const int black = addMaterial(sc, RGB(0.0), RGB(0.0), "black");
@@ -231,30 +237,32 @@ TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
   PatchMesh mesh = meshScene(sc);
   RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
-  double measured = 0, predicted = 0;
-  Image img[2];
-  for (int k = 0; k < 2; ++k) {
-    GatherOptions o = opts("nee");
-    o.camera.eye = Vec3(0.5, 0.8, 0.5);
-    o.camera.target = Vec3(0.5, 0.0, 0.5);
-    o.camera.up = Vec3(0, 0, 1);
-    o.camera.fovyDeg = 40;
-    o.width = o.height = 32;
-    o.spp = 64;
-    o.seed = 1 + k;
-    img[k] = Gatherer(s, o).render();
+  for (const double areaBeyond : {0.0, 2.0}) {
+    double measured = 0, predicted = 0;
+    Image img[2];
+    for (int k = 0; k < 2; ++k) {
+      GatherOptions o = opts("nee");
+      o.lightAreaBeyond = areaBeyond;
+      o.camera.eye = Vec3(0.5, 0.8, 0.5);
+      o.camera.target = Vec3(0.5, 0.0, 0.5);
+      o.camera.up = Vec3(0, 0, 1);
+      o.camera.fovyDeg = 40;
+      o.width = o.height = 32;
+      o.spp = 64;
+      o.seed = 1 + k;
+      img[k] = Gatherer(s, o).render();
+    }
+    for (size_t i = 0; i < img[0].rgb.size(); ++i) {
+      const double d = double(img[0].rgb[i]) - img[1].rgb[i];
+      measured += 0.5 * d * d;
+      predicted += 0.5 * (double(img[0].stdErr[i]) * img[0].stdErr[i] + double(img[1].stdErr[i]) * img[1].stdErr[i]);
+    }
+    ASSERT_GT(predicted, 0);
+    if (getenv("RG_VERBOSE")) printf("area beyond %g: measured / iid variance %.3f\n", areaBeyond, measured / predicted);
+    EXPECT_LT(measured / predicted, 0.5) << "lightAreaBeyond " << areaBeyond;
   }
-  for (size_t i = 0; i < img[0].rgb.size(); ++i) {
-    const double d = double(img[0].rgb[i]) - img[1].rgb[i];
-    measured += 0.5 * d * d;
-    predicted += 0.5 * (double(img[0].stdErr[i]) * img[0].stdErr[i] + double(img[1].stdErr[i]) * img[1].stdErr[i]);
-  }
-  ASSERT_GT(predicted, 0);
-  if (getenv("RG_VERBOSE")) printf("measured / iid variance %.3f\n", measured / predicted);
-  EXPECT_LT(measured / predicted, 0.5);
 }
 
-// Same seed, same image, whatever the thread count; another seed changes it.
 // nee's control variate (GatherOptions::controlTerms): g is L_j - Le_j of the control link j's
 // source over its solid angle, found at a hit by the one link that carries it. At leaves all over
 // the Cornell box, the cosine-hemisphere estimate of pi g at the hits must equal the analytic
@@ -309,6 +317,7 @@ TEST(Gather, ControlVariateIntegralMatchesItsHemisphereEstimate) {
   EXPECT_GT(std::abs(zOff), 4.5) << "too few samples to see the integral 1% off";
 }
 
+// Same seed, same image, whatever the thread count; another seed changes it.
 TEST(Gather, DeterministicAcrossThreadCounts) {
   PatchMesh mesh = meshScene(occludedScene());
   RadiositySolver s(mesh, RadiosityOptions());
@@ -625,11 +634,13 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   if (getenv("RG_VERBOSE"))
     printf("%d patches, %d links, %d from clusters\n", s.stats().patches, s.stats().links, s.stats().clusterLinks);
   auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
-                    uint64_t seed, int maxRejection = 16, int candidates = 0, int control = 0) {
+                    uint64_t seed, int maxRejection = 16, int candidates = 0, int control = 0,
+                    double areaBeyond = GatherOptions().lightAreaBeyond) {
     GatherOptions o = opts(e, m, c);
     o.maxRejection = maxRejection;
     o.linkCandidates = candidates;
     o.controlTerms = control;
+    o.lightAreaBeyond = areaBeyond;
     o.camera = cam;
     o.width = o.height = size;
     o.spp = spp;
@@ -662,8 +673,14 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // And the link choice resampled from 8 candidates by point contribution (linkCandidates).
   // nee with control variates (controlTerms) shares the reference's samples at K = 1, so the
   // difference is the control's own: its analytic integral minus its value at the hits.
-  struct Cfg { std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0, control = 0; };
+  // And emitters sampled by solid angle only (lightAreaBeyond 0; the default samples them by area
+  // beyond 2 radii), with and without shared hits.
+  struct Cfg {
+    std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0, control = 0;
+    double areaBeyond = GatherOptions().lightAreaBeyond;
+  };
   const Cfg cfgs[] = {
+      {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 0, 0.0}, {"mis", Method::B, ColourMode::Sum, 64, 4, 16, 0, 0, 0.0},
       {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 16}, {"nee", Method::B, ColourMode::Sum, 64, 4, 16, 0, 64},
       {"links", Method::C, ColourMode::Balance, 64, 1, 1},
       {"links", Method::B, ColourMode::Balance, 64, 1, 16, 8},
@@ -675,12 +692,13 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
       {"mis", Method::B, ColourMode::Sum, 64, 4},
   };
   for (const Cfg& c : cfgs) {
-    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates, c.control);
+    Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates, c.control,
+                       c.areaBeyond);
     const Agreement a = compareImages(img, ref);
     if (getenv("RG_VERBOSE"))
-      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(),
-             methodName(c.m), colourName(c.c), c.K, c.maxRejection, c.candidates, c.control, 100 * a.relDiff,
-             100 * a.relSe, a.z);
+      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d area>%g: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(),
+             methodName(c.m), colourName(c.c), c.K, c.maxRejection, c.candidates, c.control, c.areaBeyond,
+             100 * a.relDiff, 100 * a.relSe, a.z);
     // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
     EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
                                   << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";
