@@ -15,6 +15,16 @@
 
 namespace rgtest {
 
+/// A pinhole camera at eye looking at target (fovy: vertical field of view in degrees).
+inline rg::Camera lookAt(rg::Vec3 eye, rg::Vec3 target, rg::Vec3 up, double fovyDeg) {
+  rg::Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.up = up;
+  c.fovyDeg = fovyDeg;
+  return c;
+}
+
 inline int addMaterial(rg::Scene& s, rg::RGB rho, rg::RGB le, const std::string& name = "") {
   s.materials.push_back({name.empty() ? "m" + std::to_string(s.materials.size()) : name, rho, le});
   return static_cast<int>(s.materials.size()) - 1;

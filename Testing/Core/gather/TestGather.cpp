@@ -243,10 +243,7 @@ TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
     for (int k = 0; k < 2; ++k) {
       GatherOptions o = opts("nee");
       o.lightAreaBeyond = areaBeyond;
-      o.camera.eye = Vec3(0.5, 0.8, 0.5);
-      o.camera.target = Vec3(0.5, 0.0, 0.5);
-      o.camera.up = Vec3(0, 0, 1);
-      o.camera.fovyDeg = 40;
+      o.camera = lookAt(Vec3(0.5, 0.8, 0.5), Vec3(0.5, 0.0, 0.5), Vec3(0, 0, 1), 40);
       o.width = o.height = 32;
       o.spp = 64;
       o.seed = 1 + k;

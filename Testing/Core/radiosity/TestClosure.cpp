@@ -72,10 +72,7 @@ TEST(RadiosityStability, HighReflectanceFurnaceGathersToTheExactMean) {
   const PatchMesh mesh = meshScene(uniformBox(rho, E));
   const auto s = furnace(mesh, Closure::On, 1e-7);
   GatherOptions g;
-  g.camera.eye = Vec3(0.5, 0.5, 0.9);
-  g.camera.target = Vec3(0.5, 0.5, 0.0);
-  g.camera.up = Vec3(0, 1, 0);
-  g.camera.fovyDeg = 70;
+  g.camera = lookAt(Vec3(0.5, 0.5, 0.9), Vec3(0.5, 0.5, 0.0), Vec3(0, 1, 0), 70);
   g.width = g.height = 32;
   g.spp = 8;
   Gatherer gather(*s, g);
