@@ -102,8 +102,12 @@ const LinkTable& GatherKernel::table(int leaf) const {
   std::call_once(tableOnce_[leaf], [&] {
     auto t = std::make_unique<LinkTable>();
     const auto& el = s_.elements();
-    std::vector<double> w[4], F, Fvis;  // Fvis: F_j vis_j (the receiver's share, for the control's rest)
-    std::vector<RGB> Lind;              // L_j - Le_j (a cluster: its choice radiance)
+    std::vector<double> w[4];
+    // For the control variates only (controlTerms_ > 0): F_j, F_j vis_j (with the receiver's
+    // share) and L_j - Le_j (a cluster: its choice radiance), per entry.
+    const bool control = controlTerms_ > 0;
+    std::vector<double> F, Fvis;
+    std::vector<RGB> Lind;
     // The links of the leaf, its ancestors, and its patch's cluster ancestors: their sources
     // see every other patch exactly once.
     auto add = [&](const Link* b, const Link* e, bool toCluster) {
@@ -118,10 +122,10 @@ const LinkTable& GatherKernel::table(int leaf) const {
         RGB L;
         if (l->fromCluster()) {
           L = clusterChoiceRadiance(clusterOfRef(l->source), el[leaf].poly.centroid(), el[leaf].normal);
-          Lind.push_back(L);
+          if (control) Lind.push_back(L);
         } else {
           L = el[l->source].L;
-          Lind.push_back(el[l->source].L - el[l->source].Le);
+          if (control) Lind.push_back(el[l->source].L - el[l->source].Le);
           if (indirect_)
             for (int c = 0; c < 3; ++c) L[c] = std::max(0.0, L[c] - el[l->source].Le[c]);
         }
@@ -132,8 +136,10 @@ const LinkTable& GatherKernel::table(int leaf) const {
           sum += wc;
         }
         w[3].push_back(sum);
-        F.push_back(l->F);
-        Fvis.push_back(l->F * double(l->vis) * share);
+        if (control) {
+          F.push_back(l->F);
+          Fvis.push_back(l->F * double(l->vis) * share);
+        }
         t->entries.push_back({l->source, l->cls == VisClass::Full ? 1 : 0, {0, 0, 0, 0}, float(vw)});
       }
     };
@@ -162,7 +168,7 @@ const LinkTable& GatherKernel::table(int leaf) const {
         t->cells[c][i].alias = at.aliasOf(int(i));
       }
     }
-    if (controlTerms_ > 0) {
+    if (control) {
       // The control links: fully visible element sources by the indirect light they carry.
       std::vector<std::pair<double, int32_t>> by;
       for (size_t i = 0; i < n; ++i) {
@@ -239,13 +245,20 @@ RGB GatherKernel::controlIntegral(const GatherPoint& p, const LinkTable& tb) con
   return sum + tb.controlRest * std::max(0.0, kPi - psa);
 }
 
-RGB GatherKernel::controlValue(const LinkTable& tb, int leaf) const {
+int GatherKernel::elementCarrier(const LinkTable& tb, int leaf) const {
   const auto& el = s_.elements();
   for (int a = leaf; a >= 0; a = el[size_t(a)].parent) {
     const int e = tb.findSource(a);
-    if (e >= 0) return tb.entries[size_t(e)].control ? el[size_t(a)].L - el[size_t(a)].Le : tb.controlRest;
+    if (e >= 0) return e;
   }
-  return tb.controlRest;  // a miss, a back face, or a cluster link (never a control link)
+  return -1;
+}
+
+RGB GatherKernel::controlValue(const LinkTable& tb, int leaf) const {
+  const int e = leaf >= 0 ? elementCarrier(tb, leaf) : -1;
+  if (e < 0 || !tb.entries[size_t(e)].control) return tb.controlRest;  // also a miss, a back face, a cluster link
+  const Element& src = s_.elements()[size_t(tb.entries[size_t(e)].source)];
+  return src.L - src.Le;
 }
 
 RGB GatherKernel::analyticIrradiance(const Vec3& x, int leaf) const {

@@ -176,6 +176,10 @@ public:
   /// a miss or a back face, where g is the rest's constant).
   RGB controlIntegral(const GatherPoint& p, const LinkTable& tb) const;
   RGB controlValue(const LinkTable& tb, int leaf) const;
+  /// The entry of tb whose element source holds leaf `leaf` (the one link of the table that
+  /// carries a point on it: hierarchical radiosity links every pair once), or -1 when none does
+  /// (a cluster link carries it, or none).
+  int elementCarrier(const LinkTable& tb, int leaf) const;
   /// The exact I(x) when every link of the leaf (and its ancestors) is fully visible.
   RGB analyticIrradiance(const Vec3& x, int leaf) const;
   /// L~ where the direction dir from x meets source's plane, located among its leaves; t

@@ -46,11 +46,9 @@ private:
   // cluster source holding its patch (0 if no link carries y).
   double linkPdf(const GatherPoint& p, const LinkTable& tb, int leaf, const Vec3& y, SampleContext& c) const {
     const auto& el = k_.elements();
-    for (int a = leaf; a >= 0; a = el[a].parent) {
-      const int e = tb.findSource(a);
-      if (e < 0) continue;
+    if (const int e = k_.elementCarrier(tb, leaf); e >= 0) {
       SolidAngleSampler local;
-      const SolidAngleSampler& sa = k_.solidAngleSampler(p.x, a, c, local);
+      const SolidAngleSampler& sa = k_.solidAngleSampler(p.x, tb.entries[size_t(e)].source, c, local);
       if (!sa.valid()) return 0;
       return linkChoicePmf(tb, e, colour_) / sa.solidAngle();
     }
