@@ -697,6 +697,9 @@ void RadiositySolver::sweep() {
   stats_.totalPower = patchPower();
 }
 
+// The tolerance of the solves between refinement passes (RadiositySolver::solve).
+constexpr double kSteerTolerance = 1e-3;
+
 // Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
 // coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
 // q -> rho_max in a closed scene. The last change alone says little when q is near 1 (with
@@ -706,7 +709,7 @@ void RadiositySolver::sweep() {
 //  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
 //    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
 //    a uniform furnace), and the sweeps go on from there.
-void RadiositySolver::solveSystem() {
+void RadiositySolver::solveSystem(double tol) {
   sol_.buildIndex();
   computeClosure();
   if (!exposurePairs_.empty()) {
@@ -747,7 +750,7 @@ void RadiositySolver::solveSystem() {
     // the first after an extrapolation, whose change is (1 - q) times its overshoot) says nothing.
     stats_.errorEstimate = q > 0 && q < 1 ? rel / (1 - q) : std::numeric_limits<double>::infinity();
     // (1e-15: the change is at the rounding of the power sum, where q says nothing.)
-    if (stats_.errorEstimate < opt_.tolerance || rel <= 1e-15) { stats_.converged = true; return; }
+    if (stats_.errorEstimate < tol || rel <= 1e-15) { stats_.converged = true; return; }
     if (q > 0.7 && q < 1 && lastQ > 0 && std::abs(q - lastQ) < 0.1 * (1 - q)) {
       const double f = q / (1 - q);
       for (size_t i = 0; i < el.size(); ++i) el[i].L += (el[i].L - before[i]) * f;
@@ -771,7 +774,11 @@ void RadiositySolver::solve() {
     stats_.timeInitialLinks = since(t);
     t = Clock::now();
     stats_.totalPower = 0;
-    solveSystem();
+    // Between refinement passes the radiance only steers the oracle, which compares it with a
+    // threshold: an error of kSteerTolerance moves no decision that matters, and the last solve
+    // (below) converges to the tolerance asked for. Each solve starts from the one before.
+    const double steer = std::max(opt_.tolerance, kSteerTolerance);
+    solveSystem(steer);
     stats_.timeSolve += since(t);
     for (int pass = 0; pass < opt_.maxRefinePasses; ++pass) {
       bool changed = false;
@@ -781,16 +788,14 @@ void RadiositySolver::solve() {
       stats_.refinePasses++;
       if (!changed) break;
       t = Clock::now();
-      solveSystem();
+      solveSystem(steer);
       stats_.timeSolve += since(t);
     }
-    if (opt_.closure == RadiosityOptions::Closure::On) {
-      // The closure weights came from the radiance before the last solve: once more with the
-      // converged one (the sweeps start from it, so this takes few).
-      t = Clock::now();
-      solveSystem();
-      stats_.timeSolve += since(t);
-    }
+    // The last solve, to the tolerance, from the radiance of the one before (which also gives
+    // the closure its weights: computeClosure runs as each solve starts), so it takes few sweeps.
+    t = Clock::now();
+    solveSystem(opt_.tolerance);
+    stats_.timeSolve += since(t);
     sol_.buildIndex();
     std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
     stats_.timeTotal = since(t0);

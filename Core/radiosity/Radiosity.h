@@ -152,7 +152,8 @@ private:
   RGB pushPull(int e, const RGB& down, const RGB& downE, const RGB& downC);
   /// Each leaf's closure scale (RadiosityOptions::closure) for the current links.
   void computeClosure();
-  void solveSystem();
+  /// Jacobi sweeps until the estimated relative error of the total power left is below tol.
+  void solveSystem(double tol);
   bool report(double f, const char* phase);
   double lastFraction_ = 0;          ///< the last report's, repeated between blocks of work
   const char* lastPhase_ = "radiosity";

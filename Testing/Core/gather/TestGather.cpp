@@ -102,6 +102,7 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
       {"nee", Method::B, ColourMode::Sum, 100000, 0, 16},
       {"nee", Method::B, ColourMode::Sum, 100000, 0, 0, 0.0},
       {"mis", Method::B, ColourMode::Balance, 100000, 0, 0, 0.0},
+      {"mis", Method::B, ColourMode::Balance, 100000},  // its links by area beyond 2 radii too
       {"links", Method::B, ColourMode::Balance, 100000, 8},
       {"links", Method::D, ColourMode::Sum, 100000, 8},
       {"hemisphere", Method::B, ColourMode::Sum, 400000},
