@@ -90,7 +90,7 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
                       "nee: sum over emitters up to this many, else pick one by power", 0, 1 << 30},
            o.neeSumLimit);
   v.number(OptionInfo{"light-area-beyond", "LightAreaBeyond",
-                      "nee, mis: sample an emitter by area, not solid angle, beyond this many of its radii (0: never)",
+                      "nee, mis: sample an emitter (mis: and a link's source) by area, not solid angle, beyond this many of its radii (0: never)",
                       0, 1e6},
            o.lightAreaBeyond);
   v.number(OptionInfo{"occluded-weight", "OccludedWeight",
