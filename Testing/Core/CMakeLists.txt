@@ -16,6 +16,7 @@ add_executable(RadGatherCoreTests
   radiosity/TestClosure.cpp
   radiosity/TestLights.cpp
   radiosity/TestContact.cpp
+  radiosity/TestShaft.cpp
   gather/TestGather.cpp
   io/TestImage.cpp
   io/TestSolutionFile.cpp
