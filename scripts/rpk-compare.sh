@@ -20,6 +20,9 @@
 #   --iterations N      rpk Galerkin iterations (default 10, as in the issue)
 #   --rpk-eps E         rpk -gr-link-error-threshold (default: rpk's own default 1e-5)
 #   --rpk-min-area A    rpk -gr-min-elem-area        (default: rpk's own default 1e-6)
+#   --contact-gap G     RadGather's --contact-gap (default 0: the input faces as rpk meshes them;
+#                       RadGather's own default, 1e-3, cuts the outlines of resting objects into
+#                       the faces under them, which turns office3's 44 k faces into 171 k patches)
 #   --timeout S         kill a run after S seconds of wall time (default 900 = 15 min)
 #   --mem-limit-gb G    kill a run whose RSS exceeds G GiB (default 6)
 #   --radgather BIN     time this radgather binary instead of building (a copy is timed either way)
@@ -56,7 +59,7 @@ die() { echo "rpk-compare: error: $*" >&2; exit 2; }
 log() { echo "[rpk-compare] $*" >&2; }
 
 RPK=""; RPK_BUILD=""; SCENE="hospital"; FALLBACK="office3"; OUT="out/rpk"; THREADS="1 2"
-ITER=10; RPK_EPS="1e-5"; RPK_MINAREA="1e-6"; TIMEOUT=900; MEMGB=6; RG_BIN=""; NOBUILD=0; KEEP=0; REPORT_ONLY=0; RG_BUILD="$src/build"
+ITER=10; RPK_EPS="1e-5"; CGAP=0; RPK_MINAREA="1e-6"; TIMEOUT=900; MEMGB=6; RG_BIN=""; NOBUILD=0; KEEP=0; REPORT_ONLY=0; RG_BUILD="$src/build"
 while [ $# -gt 0 ]; do
   case "$1" in
     --rpk) RPK="${2:?--rpk needs a path}"; shift 2;;
@@ -68,6 +71,7 @@ while [ $# -gt 0 ]; do
     --iterations) ITER="${2:?}"; shift 2;;
     --rpk-eps) RPK_EPS="${2:?}"; shift 2;;
     --rpk-min-area) RPK_MINAREA="${2:?}"; shift 2;;
+    --contact-gap) CGAP="${2:?}"; shift 2;;
     --timeout) TIMEOUT="${2:?}"; shift 2;;
     --mem-limit-gb) MEMGB="${2:?}"; shift 2;;
     --radgather) RG_BIN="${2:?}"; shift 2;;
@@ -316,10 +320,10 @@ run_rpk() {  # FILE TAG
 # --- one RadGather run ----------------------------------------------------------------------
 run_rg() {  # FILE TAG THREADS EPS
   local f="$1" tag="$2" t="$3" eps="$4"
-  log "RadGather on $(basename "$f"), $t thread(s): --eps $eps --min-area $RPK_MINAREA --clustering on"
+  log "RadGather on $(basename "$f"), $t thread(s): --eps $eps --min-area $RPK_MINAREA --clustering on --contact-gap $CGAP"
   /usr/bin/python3 "$RUNNER" "rg-$tag-t$t" "$TIMEOUT" "$MEMKB" \
       "$OUT/runs/rg-$tag-t$t.stdout" "$OUT/runs/rg-$tag-t$t.stderr" -- \
-      "$RG" solve "$f" --eps "$eps" --min-area "$RPK_MINAREA" --clustering on --threads "$t" \
+      "$RG" solve "$f" --eps "$eps" --min-area "$RPK_MINAREA" --clustering on --contact-gap "$CGAP" --threads "$t" \
       --out "" --stats "$OUT/runs/rg-$tag-t$t.stats.json" >"$OUT/runs/rg-$tag-t$t.json"
 }
 
@@ -363,7 +367,7 @@ log "mapped eps: rpk $RPK_EPS x P_max_patch/P_total -> RadGather --eps $EPS_RG"
 [ "$REPORT_ONLY" -eq 1 ] || for t in $THREADS; do run_rg "$RG_SCENE" "$T" "$t" "$EPS_RG"; done
 
 # --- report ---------------------------------------------------------------------------------
-/usr/bin/python3 - "$OUT" "$SCENE" "$SCENE_FILE" "$RG_SCENE" "$EPS_RG" "$RPK_EPS" "$RPK_MINAREA" \
+RPK_CGAP="$CGAP" /usr/bin/python3 - "$OUT" "$SCENE" "$SCENE_FILE" "$RG_SCENE" "$EPS_RG" "$RPK_EPS" "$RPK_MINAREA" \
     "$ITER" "$THREADS" "$READER_NOTE" "$RPK_SRC" "$RPK_EXE" "$RG_BIN" <<'PY'
 import glob, json, os, re, subprocess, sys, platform
 out, scene, scene_file, rg_scene, eps_rg, rpk_eps, min_area, iters, threads, reader_note, rpk_src, rpk_exe, rg_bin = sys.argv[1:14]
@@ -452,6 +456,7 @@ L.append('| link error threshold | `-gr-link-error-threshold %s` (POWER_ERROR no
     rpk_eps, fmt(rows[0]['max_patch_W']), eps_rg, rpk_eps, rpk_eps, fmt(rows[0]['max_patch_W']), fmt(rows[0]['emitted_W'])))
 L.append('| minimum element area | `-gr-min-elem-area %s` (x total area) | `--min-area %s` (x total area) |' % (min_area, min_area))
 L.append('| clustering | on (default, isotropic) | `--clustering on` |')
+L.append('| contact imprinting | none | `--contact-gap %s`%s |' % (os.environ.get('RPK_CGAP', '0'), ' (off: the same input faces)' if float(os.environ.get('RPK_CGAP', '0')) == 0 else ''))
 L.append('| iterations | `-iterations %s` Jacobi sweeps, refinement in each | to `--tol 1e-5` (default) |' % iters)
 L.append('| basis / quadrature | linear basis (default), receiver cubature degree 5 | constant, `--quad-order 3` (3x3 Gauss, degree 5) |')
 L.append('| visibility | exact, shaft culling | `--vis-rays 16` (default) |')

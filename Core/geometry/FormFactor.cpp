@@ -107,11 +107,36 @@ double distanceToPolygon(const Vec3& x, const Polygon& p) {
 }
 } // namespace
 
-int nearFieldOrder(const Polygon& r, const Polygon& s, int order) {
-  const Vec3 c = r.centroid();
+namespace {
+double radiusAbout(const Polygon& r, const Vec3& c) {
   double r2 = 0;
   for (int i = 0; i < r.n; ++i) r2 = std::max(r2, glm::dot(r.v[size_t(i)] - c, r.v[size_t(i)] - c));
-  return distanceToPolygon(c, s) < 2 * std::sqrt(r2) ? std::min(8, order + 3) : order;
+  return std::sqrt(r2);
+}
+int nearOrder(int order) { return std::min(8, order + 3); }
+}  // namespace
+
+int nearFieldOrder(const Polygon& r, const Polygon& s, int order) {
+  const Vec3 c = r.centroid();
+  return distanceToPolygon(c, s) < 2 * radiusAbout(r, c) ? nearOrder(order) : order;
+}
+
+ReceiverFormFactors::ReceiverFormFactors(const Polygon& r, int order)
+    : centroid_(r.centroid()), normal_(r.normal()), radius_(radiusAbout(r, r.centroid())) {
+  gaussPoints(r, order, base_);
+  if (nearOrder(order) != order) gaussPoints(r, nearOrder(order), near_);
+  else near_ = base_;
+}
+
+double ReceiverFormFactors::to(const Polygon& s) const {
+  // As formFactorPolygonPolygon: the same points in the same order, summed the same way.
+  const std::vector<QuadPoint>& pts = distanceToPolygon(centroid_, s) < 2 * radius_ ? near_ : base_;
+  double sum = 0, wsum = 0;
+  for (const auto& q : pts) {
+    sum += q.w * formFactorPointPolygon(q.p, normal_, s);
+    wsum += q.w;
+  }
+  return wsum > 0 ? sum / wsum : 0.0;
 }
 
 bool mayFaceEachOther(const Polygon& a, const Vec3& na, const Polygon& b, const Vec3& nb) {

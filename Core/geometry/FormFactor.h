@@ -34,6 +34,20 @@ double formFactorPolygonPolygon(const Polygon& receiver, const Polygon& source, 
 /// (RadiosityStability.GrazingEmitter: 1.1% of the balance at order 3 and eps 5e-5).
 int nearFieldOrder(const Polygon& receiver, const Polygon& source, int order);
 
+/// One receiver's form factors to many sources: formFactorPolygonPolygon(receiver, source,
+/// nearFieldOrder(receiver, source, order)), the same numbers, with the receiver's two rules,
+/// centroid, radius and normal prepared once.
+class ReceiverFormFactors {
+public:
+  ReceiverFormFactors(const Polygon& receiver, int order);
+  double to(const Polygon& source) const;
+
+private:
+  std::vector<QuadPoint> base_, near_;
+  Vec3 centroid_, normal_;
+  double radius_ = 0;
+};
+
 /// Can any point of b be seen from the front of a's plane and vice versa (a cheap,
 /// conservative test on the vertices)?
 bool mayFaceEachOther(const Polygon& a, const Vec3& na, const Polygon& b, const Vec3& nb);

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <algorithm>
+#include <optional>
 #include <chrono>
 #include <limits>
 #include <numeric>
@@ -561,7 +562,7 @@ RGB RadiositySolver::leafGather(int e) const {
 // patch tiled whole is evaluated once, as a patch: the cost is leaves x source patches, not
 // leaves x links. (A patch tiled only in part, where cluster-receiver links carry the rest, is
 // evaluated piece by piece.)
-void RadiositySolver::computeClosure() {
+void RadiositySolver::computeClosure(bool keep) {
   const auto t0 = Clock::now();
   closureR_.clear();
   closureE_.clear();
@@ -575,25 +576,28 @@ void RadiositySolver::computeClosure() {
   struct Piece {
     int patch, link;
   };
-  ownFF_.resize(size_t(ne));
+  if (keep) ownFF_.resize(size_t(ne));
   struct Scratch {
     std::vector<Piece> pieces;
     std::vector<std::pair<int32_t, double>> added;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
-  tbb::parallel_for(tbb::blocked_range<int>(0, ne, 64), [&](const tbb::blocked_range<int>& range) {
+  auto leaves = [&](const tbb::blocked_range<int>& range) {
     Scratch& sc = scratch.local();
     std::vector<Piece>& pieces = sc.pieces;
     for (int e = range.begin(); e < range.end(); ++e) {
       const Element& leaf = el[size_t(e)];
       if (!leaf.isLeaf() || leaf.parent < 0) continue;  // a patch's links are its own
       // F(leaf -> source polygon), from the cache or evaluated (and then added to it).
-      auto& cache = ownFF_[size_t(e)];
+      std::optional<ReceiverFormFactors> ownFF;  // prepared at the first pair not in the cache
+      static const std::vector<std::pair<int32_t, double>> none;
+      const auto& cache = size_t(e) < ownFF_.size() ? ownFF_[size_t(e)] : none;
       sc.added.clear();
       auto own = [&](int32_t key, const Polygon& source) {
         auto it = std::lower_bound(cache.begin(), cache.end(), std::make_pair(key, -1.0));
         if (it != cache.end() && it->first == key) return it->second;
-        const double o = formFactorPolygonPolygon(leaf.poly, source, nearFieldOrder(leaf.poly, source, opt_.quadOrder));
+        if (!ownFF) ownFF.emplace(leaf.poly, opt_.quadOrder);
+        const double o = ownFF->to(source);
         sc.added.emplace_back(key, o);
         return o;
       };
@@ -636,15 +640,24 @@ void RadiositySolver::computeClosure() {
         }
         i = j;
       }
-      if (!sc.added.empty()) {
-        cache.insert(cache.end(), sc.added.begin(), sc.added.end());
-        std::sort(cache.begin(), cache.end());
+      if (keep && !sc.added.empty()) {
+        auto& kept = ownFF_[size_t(e)];
+        kept.insert(kept.end(), sc.added.begin(), sc.added.end());
+        std::sort(kept.begin(), kept.end());
       }
       if (hier > 0 && ownSum > 0) raw[size_t(e)] = hier / ownSum;
       for (int g = 0; g < 2; ++g)
         if (den[g] > 0 && num[g] > 0) scale[g][size_t(e)] = num[g] / den[g];
     }
-  });
+  };
+  // In blocks of elements, with the progress callback (and so an abort) between them: at
+  // office3's scale this is minutes of work.
+  const double fraction = lastFraction_;
+  const int block = 16384;
+  for (int b0 = 0; b0 < ne; b0 += block) {
+    if (b0 > 0 && !report(fraction, "closure")) throw Error("radiosity: aborted", ErrorKind::Aborted);
+    tbb::parallel_for(tbb::blocked_range<int>(b0, std::min(ne, b0 + block), 64), leaves);
+  }
   for (int e = 0; e < ne; ++e)
     if (el[size_t(e)].isLeaf()) {
       stats_.closureMin = std::min(stats_.closureMin, raw[size_t(e)]);
@@ -699,6 +712,18 @@ void RadiositySolver::sweep() {
 
 // The tolerance of the solves between refinement passes (RadiositySolver::solve).
 constexpr double kSteerTolerance = 1e-3;
+size_t RadiositySolver::closurePieces() const {
+  const auto& el = sol_.elements_;
+  std::vector<size_t> chain(el.size(), 0);
+  size_t total = 0;
+  for (size_t e = 0; e < el.size(); ++e) {  // parents come before their children
+    size_t own = 0;
+    for (int i = sol_.linkOffset_[e]; i < sol_.linkOffset_[e + 1]; ++i) own += !sol_.links_[size_t(i)].fromCluster();
+    chain[e] = own + (el[e].parent >= 0 ? chain[size_t(el[e].parent)] : 0);
+    if (el[e].isLeaf() && el[e].parent >= 0) total += chain[e];
+  }
+  return total;
+}
 
 // Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
 // coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
@@ -709,9 +734,20 @@ constexpr double kSteerTolerance = 1e-3;
 //  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
 //    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
 //    a uniform furnace), and the sweeps go on from there.
-void RadiositySolver::solveSystem(double tol) {
+void RadiositySolver::solveSystem(double tol, bool last) {
   sol_.buildIndex();
-  computeClosure();
+  if (!last && steerClosure_ && closurePieces() > opt_.steerClosurePieces) {
+    // Past this much work the steering solves go without the correction (the oracle needs no
+    // more) and the last one evaluates it afresh, once per pair, keeping nothing.
+    std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
+    steerClosure_ = false;
+  }
+  if (last || steerClosure_) {
+    computeClosure(!last);
+  } else {
+    closureR_.clear();
+    closureE_.clear();
+  }
   if (!exposurePairs_.empty()) {
     // Each patch's exposure: the fraction of the facing shadow-ray pairs with an end on it that
     // were unblocked, over every link evaluated so far (integer counts: the same for any thread
@@ -743,7 +779,7 @@ void RadiositySolver::solveSystem(double tol) {
     const double rel = norm > 0 ? dl / norm : 0.0;
     stats_.iterations++;
     stats_.lastRelChange = rel;
-    if (!report(lastFraction_, lastPhase_)) throw Error("radiosity: aborted", ErrorKind::Aborted);
+    if (!report(lastFraction_, "solve")) throw Error("radiosity: aborted", ErrorKind::Aborted);
     const double q = lastRel > 0 ? rel / lastRel : 0.0;
     lastRel = rel;
     // q is known from the second sweep of a sequence on: one change alone (the first sweep, or
@@ -778,7 +814,7 @@ void RadiositySolver::solve() {
     // threshold: an error of kSteerTolerance moves no decision that matters, and the last solve
     // (below) converges to the tolerance asked for. Each solve starts from the one before.
     const double steer = std::max(opt_.tolerance, kSteerTolerance);
-    solveSystem(steer);
+    solveSystem(steer, false);
     stats_.timeSolve += since(t);
     for (int pass = 0; pass < opt_.maxRefinePasses; ++pass) {
       bool changed = false;
@@ -788,13 +824,13 @@ void RadiositySolver::solve() {
       stats_.refinePasses++;
       if (!changed) break;
       t = Clock::now();
-      solveSystem(steer);
+      solveSystem(steer, false);
       stats_.timeSolve += since(t);
     }
     // The last solve, to the tolerance, from the radiance of the one before (which also gives
     // the closure its weights: computeClosure runs as each solve starts), so it takes few sweeps.
     t = Clock::now();
-    solveSystem(opt_.tolerance);
+    solveSystem(opt_.tolerance, true);
     stats_.timeSolve += since(t);
     sol_.buildIndex();
     std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);

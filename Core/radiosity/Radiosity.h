@@ -63,6 +63,15 @@ struct RadiosityOptions {
   /// which makes a closed furnace exact at every leaf and tends to 1 as the hierarchy refines.
   /// Links from clusters are left as they are.
   enum class Closure { Off, On } closure = Closure::On;
+  /// The solves between refinement passes apply the closure correction while its work (over the
+  /// leaves below the patches, the element-source links of the leaf and its ancestors) is at most
+  /// this; past it only the last solve does, evaluating each (leaf, source) pair once and keeping
+  /// none. The solves before the last only steer the oracle; applying it there too lets the last
+  /// start near its answer (the office: 25 sweeps, against 39 without), with each pair's form
+  /// factor kept between solves: 16 bytes a pair, so the default bounds that cache at 256 MiB.
+  /// At their final links: Cornell box 0.83 M, occluded room 1.12 M, office 0.74 M, RenderPark's
+  /// office2 clustered 3.5 M; its office3 at the mapped eps 245 M, whose cache outgrew 3 GiB.
+  size_t steerClosurePieces = size_t(16) << 20;
   uint64_t seed = 1;
   int threads = 0;         ///< 0: all cores
   /// Progress callback, fraction in [0,1] and a phase name; return false to abort.
@@ -150,10 +159,16 @@ private:
   /// Push-pull: what the ancestors gathered from non-emitting elements (`down`), emitting ones
   /// (`downE`) and clusters (`downC`).
   RGB pushPull(int e, const RGB& down, const RGB& downE, const RGB& downC);
-  /// Each leaf's closure scale (RadiosityOptions::closure) for the current links.
-  void computeClosure();
-  /// Jacobi sweeps until the estimated relative error of the total power left is below tol.
-  void solveSystem(double tol);
+  /// Each leaf's closure scale (RadiosityOptions::closure) for the current links, with the form
+  /// factors found in ownFF_; those it evaluates are added to it if `keep`.
+  void computeClosure(bool keep);
+  /// What computeClosure walks: over the leaves below the patches, the element-source links of
+  /// the leaf and its ancestors.
+  size_t closurePieces() const;
+  /// Jacobi sweeps until the estimated relative error of the total power left is below tol. A
+  /// steering solve (not `last`) runs with the closure correction while steerClosure_, else
+  /// without; the last one always with it.
+  void solveSystem(double tol, bool last);
   bool report(double f, const char* phase);
   double lastFraction_ = 0;          ///< the last report's, repeated between blocks of work
   const char* lastPhase_ = "radiosity";
@@ -174,8 +189,10 @@ private:
   /// Per element, the unoccluded form factors computeClosure evaluated on it, by source (a patch
   /// p as p, a piece of a patch, element s, as -1 - s), sorted: they depend on geometry alone,
   /// and a leaf keeps its sources' patches through later solves, so each pair is evaluated once
-  /// per solve() rather than once per solveSystem(). Freed when solve() ends.
+  /// per solve() rather than once per solveSystem(). Freed when solve() ends, or when the
+  /// steering solves stop applying the correction (steerClosure_ cleared).
   std::vector<std::vector<std::pair<int32_t, double>>> ownFF_;
+  bool steerClosure_ = true;
   /// Per patch (clustered solves): facing shadow-ray pairs with an end on it, and those unblocked.
   mutable std::vector<std::atomic<uint64_t>> exposurePairs_, exposureSeen_;
 };

@@ -16,10 +16,12 @@ using namespace rgtest;
 namespace {
 using Closure = RadiosityOptions::Closure;
 
-std::unique_ptr<RadiositySolver> furnace(const PatchMesh& mesh, Closure c, double tol = 1e-9) {
+std::unique_ptr<RadiositySolver> furnace(const PatchMesh& mesh, Closure c, double tol = 1e-9,
+                                        size_t steerClosurePieces = RadiosityOptions().steerClosurePieces) {
   RadiosityOptions o;
   o.eps = 3e-3;  // a refined hierarchy (hundreds to thousands of leaves), quick to solve
   o.closure = c;
+  o.steerClosurePieces = steerClosurePieces;
   o.tolerance = tol;
   o.maxIterations = 2000;
   auto s = std::make_unique<RadiositySolver>(mesh, o);
@@ -58,6 +60,10 @@ TEST(RadiosityStability, ClosureCorrectedFurnaceIsExactAtEveryLeaf) {
     // The raw closure the correction divides out is far from 1, and uncorrected it shows.
     EXPECT_GT(on->stats().closureMax - on->stats().closureMin, 0.1) << rho;
     EXPECT_GT(worstLeaf(*off, exact), rho > 0.9 ? 0.2 : 0.05) << rho;
+    // Corrected at the last solve alone (as past RadiosityOptions::steerClosurePieces): as exact.
+    const auto last = furnace(mesh, Closure::On, 1e-9, 0);
+    ASSERT_TRUE(last->stats().converged) << rho;
+    EXPECT_LT(worstLeaf(*last, exact), 1e-6) << rho;
     if (getenv("RG_VERBOSE"))
       printf("rho %.2f: closure %.4f..%.4f, worst leaf on %.2e, off %.3f\n", rho, on->stats().closureMin,
              on->stats().closureMax, worstLeaf(*on, exact), worstLeaf(*off, exact));
