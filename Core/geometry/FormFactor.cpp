@@ -131,9 +131,10 @@ ReceiverFormFactors::ReceiverFormFactors(const Polygon& r, int order)
 double ReceiverFormFactors::to(const Polygon& s) const {
   // As formFactorPolygonPolygon: the same points in the same order, summed the same way.
   const std::vector<QuadPoint>& pts = distanceToPolygon(centroid_, s) < 2 * radius_ ? near_ : base_;
+  const FrontTest front(s);
   double sum = 0, wsum = 0;
   for (const auto& q : pts) {
-    sum += q.w * formFactorPointPolygon(q.p, normal_, s);
+    sum += q.w * std::clamp(projectedSolidAngle(q.p, normal_, s, front) / kPi, 0.0, 1.0);
     wsum += q.w;
   }
   return wsum > 0 ? sum / wsum : 0.0;

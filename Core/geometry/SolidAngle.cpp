@@ -7,14 +7,17 @@
 namespace rg {
 
 /// Is x strictly on the front (normal) side of p's plane? Also rejects degenerate polygons.
-bool inFrontOf(const Vec3& x, const Polygon& p) {
-  if (p.n != 3 && p.n != 4) return false;
-  Vec3 pn = p.normal();
-  if (!(glm::dot(pn, pn) > 0.0)) return false;
+bool inFrontOf(const Vec3& x, const Polygon& p) { return FrontTest(p)(x); }
+
+FrontTest::FrontTest(const Polygon& p) {
+  if (p.n != 3 && p.n != 4) return;
+  normal = p.normal();
+  if (!(glm::dot(normal, normal) > 0.0)) return;
   // Any point of the (planar) polygon will do; the vertex average needs no square roots.
   Vec3 c = p.v[0] + p.v[1] + p.v[2];
   if (p.n == 4) c += p.v[3];
-  return glm::dot(x - c / double(p.n), pn) > 0.0;
+  centre = c / double(p.n);
+  valid = true;
 }
 
 /// Vertices of p relative to x, expressed in the frame (t, b, n) of x, clipped to the half-space
@@ -55,7 +58,11 @@ double triangleSolidAngle(const Vec3& x, const Vec3& a, const Vec3& b, const Vec
 // =============================================================================================
 
 double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p) {
-  if (!inFrontOf(x, p)) return 0.0;
+  return projectedSolidAngle(x, n, p, FrontTest(p));
+}
+
+double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p, const FrontTest& front) {
+  if (!front(x)) return 0.0;
   double nl = glm::length(n);
   if (!(nl > 0.0) || !std::isfinite(nl)) return 0.0;
   Vec3 nz = n / nl, t, b;

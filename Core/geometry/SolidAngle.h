@@ -50,6 +50,17 @@ double pointToPolygonFormFactor(const Vec3& x, const Vec3& n, const Polygon& p);
 /// Is x strictly on the front (normal) side of p's plane? Also false for degenerate polygons.
 bool inFrontOf(const Vec3& x, const Polygon& p);
 
+/// What inFrontOf computes of p (its unit normal and vertex average; valid: a triangle or quad
+/// with a normal), for many points against one polygon; the answers are the same numbers.
+struct FrontTest {
+  explicit FrontTest(const Polygon& p);
+  bool operator()(const Vec3& x) const { return valid && glm::dot(x - centre, normal) > 0.0; }
+  Vec3 normal{0.0}, centre{0.0};
+  bool valid = false;
+};
+/// projectedSolidAngle(x, n, p) with p's FrontTest prepared.
+double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p, const FrontTest& front);
+
 /// Vertices of p relative to x, expressed in the frame (t, b, n) of x, clipped to the half-space
 /// z >= 0 in front of x's tangent plane (Sutherland & Hodgman 1974). A convex polygon of n
 /// vertices gives a convex polygon of at most n+1 vertices. Crossing points get z = 0 exactly.
