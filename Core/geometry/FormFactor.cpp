@@ -6,7 +6,11 @@ namespace rg {
 
 double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p) {
   // Lambert's contour formula with horizon clipping (geometry/SolidAngle; method D uses it too).
-  return std::clamp(pointToPolygonFormFactor(x, nx, p), 0.0, 1.0);
+  return formFactorPointPolygon(x, nx, p, FrontTest(p));
+}
+
+double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p, const FrontTest& front) {
+  return std::clamp(projectedSolidAngle(x, nx, p, front) / kPi, 0.0, 1.0);
 }
 
 namespace {
@@ -134,7 +138,7 @@ double ReceiverFormFactors::to(const Polygon& s) const {
   const FrontTest front(s);
   double sum = 0, wsum = 0;
   for (const auto& q : pts) {
-    sum += q.w * std::clamp(projectedSolidAngle(q.p, normal_, s, front) / kPi, 0.0, 1.0);
+    sum += q.w * formFactorPointPolygon(q.p, normal_, s, front);
     wsum += q.w;
   }
   return wsum > 0 ? sum / wsum : 0.0;

@@ -4,6 +4,7 @@
 //    clipping the polygon to the half-space in front of the receiving point;
 //  - polygon to polygon: Gauss-Legendre quadrature of the point form factor over the receiver.
 #include "geometry/Geometry.h"
+#include "geometry/SolidAngle.h"
 #include <vector>
 
 namespace rg {
@@ -11,6 +12,8 @@ namespace rg {
 /// F(dA_x -> P) = (1/pi) * integral over P of cos(theta_x) cos(theta_y) / r^2 dA, unoccluded.
 /// One-sided: 0 if x is behind P's plane; the part of P behind x's tangent plane is clipped.
 double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p);
+/// The same with p's front test prepared (geometry/SolidAngle.h), for many points against one p.
+double formFactorPointPolygon(const Vec3& x, const Vec3& nx, const Polygon& p, const FrontTest& front);
 
 /// Quadrature point on a polygon with its weight (the weights sum to the polygon's area).
 struct QuadPoint { Vec3 p; double w; };

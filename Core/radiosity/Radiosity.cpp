@@ -712,6 +712,7 @@ void RadiositySolver::sweep() {
 
 // The tolerance of the solves between refinement passes (RadiositySolver::solve).
 constexpr double kSteerTolerance = 1e-3;
+
 size_t RadiositySolver::closurePieces() const {
   const auto& el = sol_.elements_;
   std::vector<size_t> chain(el.size(), 0);
@@ -828,7 +829,8 @@ void RadiositySolver::solve() {
       stats_.timeSolve += since(t);
     }
     // The last solve, to the tolerance, from the radiance of the one before (which also gives
-    // the closure its weights: computeClosure runs as each solve starts), so it takes few sweeps.
+    // the closure its weights), with the closure correction always (the steering solves apply
+    // it only below RadiosityOptions::steerClosurePieces), so it takes few sweeps.
     t = Clock::now();
     solveSystem(opt_.tolerance, true);
     stats_.timeSolve += since(t);
