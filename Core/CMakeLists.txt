@@ -14,6 +14,7 @@ set(RG_CORE_SOURCES
   radiosity/Shaft.cpp
   geometry/FormFactor.cpp
   radiosity/Radiosity.cpp
+  radiosity/Closure.cpp
   radiosity/Solution.cpp
   radiosity/Cluster.cpp
   io/VtpWriter.cpp
