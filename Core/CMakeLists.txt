@@ -22,6 +22,7 @@ set(RG_CORE_SOURCES
   io/SolutionFile.cpp
   sampling/Sampling.cpp
   sampling/Random.cpp
+  sampling/PiecewiseConstant2D.cpp
   geometry/SolidAngle.cpp
   io/Image.cpp
   gather/Gather.cpp
@@ -31,6 +32,7 @@ set(RG_CORE_SOURCES
   gather/Registry.cpp
   gather/Hemisphere.cpp
   gather/NextEvent.cpp
+  gather/HemisphereGuide.cpp
   gather/DirectLight.cpp
   gather/FormFactors.cpp
   gather/LinkImportance.cpp

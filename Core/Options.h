@@ -112,6 +112,17 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
                       "of reading the solution there (0: never)",
                       0, 1e3},
            o.nearFactor);
+  v.number(OptionInfo{"guide", "Guide",
+                      "nee: guide the hemisphere sample by the solution's L - Le measured per element, with this many "
+                      "rays per gather sample expected there (0: the cosine hemisphere)",
+                      0, 1e3},
+           o.guide);
+  v.number(OptionInfo{"guide-cells", "GuideCells", "nee, guide: most cells per side of an element's grid", 2, 64},
+           o.guideCells);
+  v.number(OptionInfo{"guide-floor", "GuideFloor",
+                      "nee, guide: share of the guided density spread evenly (bounds the weight at 1/floor)", 0, 1,
+                      true},
+           o.guideFloor);
   v.number(OptionInfo{"control-terms", "ControlTerms",
                       "nee: control variates for the hemisphere sample, from up to this many fully visible links "
                       "per leaf (analytic, no ray; 0: none)",

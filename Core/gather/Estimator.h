@@ -22,6 +22,12 @@ public:
   virtual ~IrradianceEstimator() = default;
   /// One sample of I(x) at p.
   virtual RGB irradiance(const GatherPoint& p, SampleContext& c) const = 0;
+  /// Whether plan() wants the image's expected gather samples per leaf (a pre-pass of one
+  /// camera ray per pixel centre finds them).
+  virtual bool wantsCoverage() const { return false; }
+  /// Before an image: expected gather samples per leaf element (indexed by element id; 0 for
+  /// the leaves no pixel centre sees). Deterministic input; called once, before any sample.
+  virtual void plan(const std::vector<float>& samplesPerLeaf) const {}
 };
 
 class RadianceDisplay {

@@ -77,6 +77,12 @@ RGB Gatherer::irradiance(const GatherPoint& p, SampleContext& c) const {
   return estimator_ ? estimator_->irradiance(p, c) : RGB(0.0);
 }
 
+bool Gatherer::wantsCoverage() const { return estimator_ && estimator_->wantsCoverage(); }
+
+void Gatherer::plan(const std::vector<float>& samplesPerLeaf) const {
+  if (estimator_) estimator_->plan(samplesPerLeaf);
+}
+
 RGB Gatherer::radiance(const GatherPoint& p, SampleContext& c) const {
   if (display_) return display_->radiance(p);
   const Element& e = s_.elements()[p.leaf];

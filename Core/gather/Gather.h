@@ -86,6 +86,20 @@ struct GatherOptions {
   /// no ray), is added, and subtracted again where the hemisphere ray meets them. Unbiased for
   /// any choice of links; costs a Lambert contour per link per camera hit. 0: none.
   int controlTerms = 0;
+  /// nee: radiosity-guided hemisphere (gather/HemisphereGuide.h). The hemisphere sample of
+  /// L~ - L~e is drawn from a per-leaf piecewise-constant density on the cosine map's square,
+  /// measured once per leaf by rays from over it: guideFloor of the density is even, the rest
+  /// follows the measured L~ - L~e. `guide` is the rays spent on a leaf's grid per gather
+  /// sample the image is expected to take there (a pre-pass of one camera ray per pixel counts
+  /// them), at most 16 per cell of a guideCells x guideCells grid; fewer rays, fewer cells (at
+  /// least 4 rays a cell; under 4 x 4 cells, the cosine hemisphere). Leaves that expect too few
+  /// samples for a full grid share their ancestor's. 0: the cosine hemisphere. 0.1 (the
+  /// default): measured at 256^2, 64 spp, nee's per-image noise fell from 6.04% to 4.24% on the
+  /// Cornell box, 1.79% to 1.54% in the occluded room and 1.74% to 1.63% in the office, for 3.5%
+  /// more rays.
+  double guide = 0.1;
+  int guideCells = 16;
+  double guideFloor = 0.25;
   Camera camera;
   std::function<bool(double)> progress;  ///< fraction done; return false to abort
 };
@@ -134,6 +148,11 @@ public:
   const GatherKernel& kernel() const { return *kernel_; }
   /// The estimator is a radiosity display (flat, gouraud): it returns L, not an estimate of I.
   bool isDisplay() const { return display_ != nullptr; }
+
+  /// Whether the estimator plans from the image's expected samples per leaf, and the plan
+  /// (IrradianceEstimator::plan); the tile renderer calls them before the image.
+  bool wantsCoverage() const;
+  void plan(const std::vector<float>& samplesPerLeaf) const;
 
   /// One sample of I(x) = integral L~ G dA at p with the configured estimator (0 for a display).
   RGB irradiance(const GatherPoint& p, SampleContext& c) const;

@@ -4,6 +4,7 @@
 #include "gather/DirectLight.h"
 #include "gather/Estimator.h"
 #include "gather/Gather.h"
+#include "gather/HemisphereGuide.h"
 #include "radiosity/Radiosity.h"
 
 namespace rg {
@@ -12,11 +13,22 @@ class NextEvent final : public IrradianceEstimator {
 public:
   NextEvent(const GatherKernel& k, const GatherOptions& o)
       : k_(k), direct_(k, o.neeSumLimit, o.lightAreaBeyond), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor),
-        control_(o.controlTerms > 0) {}
+        control_(o.controlTerms > 0) {
+    if (o.guide > 0) guide_ = std::make_unique<HemisphereGuide>(k, o.guide, o.guideCells, o.guideFloor, o.seed);
+  }
+
+  bool wantsCoverage() const override { return guide_ != nullptr; }
+  void plan(const std::vector<float>& samplesPerLeaf) const override {
+    if (guide_) guide_->plan(samplesPerLeaf);
+  }
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     RGB direct = direct_.estimate(p, c);
-    if (bounces_ <= 1 && near2_ <= 0 && !control_) return direct + k_.cosineGather(p, c, true);
+    if (bounces_ <= 1 && near2_ <= 0 && !control_ && !guide_) return direct + k_.cosineGather(p, c, true);
+    // The hemisphere's pair, through the leaf's guide if any: the direction's density is then
+    // d * cos / pi, and every term the hemisphere sample carries is divided by d.
+    double u0 = c.u[0], u1 = c.u[1], inv = 1.0;
+    if (guide_) inv = 1.0 / guide_->grid(p.leaf, c.rays).sample(u0, u1);
     // With control variates: + integral of g cos dw (exact) - pi g(y) at the hit, g constant
     // on the solid angle of each control link (GatherKernel::controlIntegral).
     const LinkTable* tb = control_ ? &k_.table(p.leaf) : nullptr;
@@ -33,13 +45,13 @@ public:
       }
     }
     GatherPoint q;
-    const bool hit = k_.traceCosine(p, c.u[0], c.u[1], c, q);
-    if (tb) cv = cv - k_.controlValue(*tb, hit ? q.leaf : -1) * kPi;
+    const bool hit = k_.traceCosine(p, u0, u1, c, q);
+    if (tb) cv = cv - k_.controlValue(*tb, hit ? q.leaf : -1) * (kPi * inv);
     if (!hit) return direct + cv;
     const Element& e = k_.elements()[q.leaf];
-    if (bounces_ > 1) return direct + cv + further(q, e.rho, 2, 0, c);
-    if (near(p, q, e)) return direct + cv + further(q, e.rho, 2, 1, c);
-    return direct + cv + (e.L - e.Le) * kPi;
+    if (bounces_ > 1) return direct + cv + further(q, e.rho * inv, 2, 0, c);
+    if (near(p, q, e)) return direct + cv + further(q, e.rho * inv, 2, 1, c);
+    return direct + cv + (e.L - e.Le) * (kPi * inv);
   }
 
 private:
@@ -74,6 +86,7 @@ private:
   int bounces_;
   double near2_;
   bool control_;
+  std::unique_ptr<HemisphereGuide> guide_;
 };
 std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {
   return std::make_unique<NextEvent>(k, o);

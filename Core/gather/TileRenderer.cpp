@@ -95,6 +95,29 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   const auto& el = kernel.elements();
   checkCameraPlacement(cam, rs, el);
 
+  tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
+  if (g.wantsCoverage()) {
+    // The expected gather samples per leaf: one camera ray through each pixel's centre, its
+    // leaf counted with the pixel's N * K samples (integer counts: the same for any thread count).
+    std::vector<std::atomic<uint32_t>> hits(el.size());
+    arena.execute([&] {
+      tbb::parallel_for(0, H, [&](int py) {
+        for (int px = 0; px < W; ++px) {
+          const Vec3 d = cam.direction(px + 0.5, py + 0.5);
+          const auto h = rs.intersect(cam.eye, d);
+          if (h.prim < 0 || glm::dot(d, el[h.prim].normal) >= 0) continue;
+          const Element& pe = el[h.prim];
+          const Vec3 x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;
+          hits[size_t(kernel.locateLeaf(h.prim, x))].fetch_add(1, std::memory_order_relaxed);
+        }
+      });
+    });
+    std::vector<float> expected(el.size());
+    for (size_t i = 0; i < el.size(); ++i) expected[i] = float(hits[i].load()) * float(N) * float(K);
+    g.plan(expected);
+    nCam += uint64_t(W) * uint64_t(H);
+  }
+
   auto renderTile = [&](int tile) {
     const int tx = tile % tilesX, ty = tile / tilesX;
     RayCounts rays;
@@ -182,7 +205,6 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     nHemi += rays.hemisphere;
   };
 
-  tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
   const int total = tilesX * tilesY;
   // Rows of tiles in parallel; progress is reported between rows from the calling thread.
   for (int row = 0; row < tilesY; ++row) {

@@ -312,6 +312,26 @@
           this many fully visible links per element, those carrying the most indirect light, are
           integrated analytically and subtracted where the hemisphere ray meets them (0: none).</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="Guide" label="Guided Hemisphere (NEE)" command="SetGuide"
+                            number_of_elements="1" default_values="0.1">
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Next-event estimation: the hemisphere sample of the indirect light is
+          drawn from a density that follows the radiosity solution's L - Le, measured once per
+          element by rays, this many per gather sample expected there (0: the cosine
+          hemisphere). Unbiased; the weight stays within 1/floor of the cosine sample's.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="GuideCells" label="Guide Cells (NEE)" command="SetGuideCells"
+                         number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="2" max="64"/>
+        <Documentation>Next-event estimation, guided: the most cells per side of an element's
+          grid over the hemisphere.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="GuideFloor" label="Guide Floor (NEE)" command="SetGuideFloor"
+                            number_of_elements="1" default_values="0.25">
+        <DoubleRangeDomain name="range" min="0.01" max="1"/>
+        <Documentation>Next-event estimation, guided: the share of the density spread evenly
+          over the hemisphere; bounds the weight at 1/floor of the cosine sample's.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HitSamples" label="Gather Samples Per Hit" command="SetHitSamples"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1" max="256"/>

@@ -164,6 +164,9 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
     go.controlTerms = this->ControlTerms;
+    go.guide = this->Guide;
+    go.guideCells = this->GuideCells;
+    go.guideFloor = this->GuideFloor;
     go.lightAreaBeyond = this->LightAreaBeyond;
     if (this->Camera)
     {
@@ -213,6 +216,9 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
      << indent << "ControlTerms: " << this->ControlTerms << "\n"
+     << indent << "Guide: " << this->Guide << "\n"
+     << indent << "GuideCells: " << this->GuideCells << "\n"
+     << indent << "GuideFloor: " << this->GuideFloor << "\n"
      << indent << "LightAreaBeyond: " << this->LightAreaBeyond << "\n"
      << indent << "OccludedWeight: " << this->OccludedWeight << "\n"
      << indent << "LinkCandidates: " << this->LinkCandidates << "\n"

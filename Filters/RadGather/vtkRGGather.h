@@ -168,6 +168,15 @@ public:
   /// per leaf, integrated analytically (0: none).
   vtkSetClampMacro(ControlTerms, int, 0, 1024);
   vtkGetMacro(ControlTerms, int);
+  /// nee: guide the hemisphere sample by the solution's L - Le, measured per element with this
+  /// many rays per gather sample expected there (0: the cosine hemisphere; default 0.1), on at
+  /// most GuideCells x GuideCells cells (default 16), GuideFloor of the density even (0.25).
+  vtkSetClampMacro(Guide, double, 0.0, 1000.0);
+  vtkGetMacro(Guide, double);
+  vtkSetClampMacro(GuideCells, int, 2, 64);
+  vtkGetMacro(GuideCells, int);
+  vtkSetClampMacro(GuideFloor, double, 1e-9, 1.0);
+  vtkGetMacro(GuideFloor, double);
   ///@}
 
   ///@{
@@ -223,6 +232,9 @@ protected:
   int Bounces = 1;
   double NearFactor = 0.0;
   int ControlTerms = 0;
+  double Guide = 0.1;
+  int GuideCells = 16;
+  double GuideFloor = 0.25;
   double LightAreaBeyond = 2.0;
   // rg::Camera's defaults (no scene's in particular).
   double Eye[3] = { 0.0, 0.0, 0.0 };

@@ -7,6 +7,7 @@ add_executable(RadGatherCoreTests
   geometry/TestFormFactor.cpp
   geometry/TestRayScene.cpp
   sampling/TestSampling.cpp
+  sampling/TestPiecewiseConstant2D.cpp
   scene/TestSceneIO.cpp
   scene/TestMgf.cpp
   scene/TestMeshing.cpp

@@ -97,8 +97,15 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
   const int floor = 2;  // y = 0 face
   const Vec3 points[3] = {Vec3(0.5, 0.0, 0.5), Vec3(0.25, 0.0, 0.6), Vec3(0.1, 0.0, 0.1)};
   // nee and mis also with their emitters by solid angle only (lightAreaBeyond 0; default 2).
-  struct Cfg { std::string e; Method m; ColourMode c; int M, candidates = 0, control = 0; double areaBeyond = 2; };
+  // nee's hemisphere is guided by default (GatherOptions::guide; here, with no image to plan
+  // for, every leaf has a full grid); guide 0 is the cosine hemisphere.
+  struct Cfg {
+    std::string e; Method m; ColourMode c; int M, candidates = 0, control = 0; double areaBeyond = 2;
+    double guide = GatherOptions().guide;
+  };
   const Cfg cfgs[] = {
+      {"nee", Method::B, ColourMode::Sum, 100000, 0, 0, 2, 0.0},
+      {"nee", Method::B, ColourMode::Sum, 100000, 0, 16, 2, 0.0},
       {"nee", Method::B, ColourMode::Sum, 100000, 0, 16},
       {"nee", Method::B, ColourMode::Sum, 100000, 0, 0, 0.0},
       {"mis", Method::B, ColourMode::Balance, 100000, 0, 0, 0.0},
@@ -123,11 +130,13 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
       go.linkCandidates = c.candidates;
       go.controlTerms = c.control;
       go.lightAreaBeyond = c.areaBeyond;
+      go.guide = c.guide;
       Gatherer g(s, go);
       Estimate e = sampleMany(g, x, leaf, c.M, 2);
       if (getenv("RG_VERBOSE"))
-        printf("%-12s %s %-8s M=%d cv=%d at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
-               methodName(c.m), colourName(c.c), c.candidates, c.control, x.x, x.z, e.mean.r, e.se.r, r.mean.r, r.se.r);
+        printf("%-12s %s %-8s M=%d cv=%d guide=%g at (%.2f,%.2f): %.5f +- %.5f   ref %.5f +- %.5f\n", c.e.c_str(),
+               methodName(c.m), colourName(c.c), c.candidates, c.control, c.guide, x.x, x.z, e.mean.r, e.se.r,
+               r.mean.r, r.se.r);
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(e.mean[ch], r.mean[ch], 5 * std::hypot(e.se[ch], r.se[ch]))
             << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " at ("
@@ -517,8 +526,16 @@ TEST(Gather, FurnaceAtAnyScaleAndPosition) {
 // 1e-3, 2 of 22 k links; measured rel. RMSE 1.7e-5 there, 8e-7 at 1e4). The bound: far below
 // the images' own noise (a tenth of the median pixel's), which a size-dependent threshold that
 // changed the solution would not meet.
+// The same image at any scale and position: the camera samples and the hemisphere directions
+// are the same, so the images differ only where a ray meets an edge differently. With the guided
+// hemisphere (GatherOptions::guide) the directions follow grids measured by rays over elements,
+// whose hierarchy differs slightly between the scaled solutions (the refinement's float ties),
+// so the images are independent draws: they must then differ as two draws do, by about sqrt 2
+// times the noise (measured: 1.5 times the median per-pixel standard error), not by a failed ray
+// offset's black or bright pixels (10 times and more).
 TEST(Gather, CornellBoxAtAnyScaleAndPosition) {
   const Scene base = loadScene(RG_DATA_DIR "/cornell_box.obj");
+  for (const double guide : {0.0, GatherOptions().guide}) {
   auto render = [&](double k, Vec3 shift, double& noise) {
     Scene sc = base;
     for (Vec3& v : sc.vertices) v = v * k + shift;
@@ -531,6 +548,7 @@ TEST(Gather, CornellBoxAtAnyScaleAndPosition) {
     g.camera = *sc.camera;
     g.width = g.height = 48;
     g.spp = 4;
+    g.guide = guide;
     Gatherer gg(s, g);
     const Image img = gg.render();
     // The noise: the median per-pixel standard error over the mean (the lamp's edge pixels have
@@ -553,8 +571,10 @@ TEST(Gather, CornellBoxAtAnyScaleAndPosition) {
       m += unit.rgb[i];
     }
     const double rel = std::sqrt(d2 / img.rgb.size()) / (m / img.rgb.size());
-    if (getenv("RG_VERBOSE")) printf("scale %g shift %g: rel RMSE %.3g (noise %.3g)\n", k, shift.x, rel, noise);
-    EXPECT_LT(rel, 0.1 * noise) << "scale " << k << " shift " << shift.x;
+    if (getenv("RG_VERBOSE"))
+      printf("guide %g scale %g shift %g: rel RMSE %.3g (noise %.3g)\n", guide, k, shift.x, rel, noise);
+    EXPECT_LT(rel, (guide > 0 ? 3.0 : 0.1) * noise) << "guide " << guide << " scale " << k << " shift " << shift.x;
+  }
   }
 }
 
@@ -633,8 +653,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
     printf("%d patches, %d links, %d from clusters\n", s.stats().patches, s.stats().links, s.stats().clusterLinks);
   auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
                     uint64_t seed, int maxRejection = 16, int candidates = 0, int control = 0,
-                    double areaBeyond = GatherOptions().lightAreaBeyond) {
+                    double areaBeyond = GatherOptions().lightAreaBeyond, double guide = GatherOptions().guide,
+                    double guideFloor = GatherOptions().guideFloor) {
     GatherOptions o = opts(e, m, c);
+    o.guide = guide;
+    o.guideFloor = guideFloor;
     o.maxRejection = maxRejection;
     o.linkCandidates = candidates;
     o.controlTerms = control;
@@ -658,7 +681,9 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // One seed for all: the camera samples (64 per pixel) are then the same in every image, and
   // the pixel-footprint noise (the edges of the lights) cancels in the differences. The gather
   // draws differ, so each difference still has its estimator's own noise, which sd(d) measures.
-  const Image ref = render(s.solution(), "nee", Method::B, ColourMode::Sum, 64, 1, 7);
+  // Its hemisphere is the cosine one (guide 0): the guided one draws on grids of its own.
+  const Image ref = render(s.solution(), "nee", Method::B, ColourMode::Sum, 64, 1, 7, 16, 0, 0,
+                           GatherOptions().lightAreaBeyond, 0.0);
   // Gather samples per camera sample K: 1 or 4 (K shares the camera ray and the samplers); the
   // hemisphere, far noisier, 16. Not
   // here: formfactors, which
@@ -673,11 +698,16 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // difference is the control's own: its analytic integral minus its value at the hits.
   // And emitters sampled by solid angle only (lightAreaBeyond 0; the default samples them by area
   // beyond 2 radii), with and without shared hits.
+  // nee's guided hemisphere (the default, GatherOptions::guide) at K = 1 and 4, and with 20
+  // times the default's rays (larger grids, finer regions) and a tenth of its floor.
   struct Cfg {
     std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0, control = 0;
     double areaBeyond = GatherOptions().lightAreaBeyond;
+    double guide = GatherOptions().guide, guideFloor = GatherOptions().guideFloor;
   };
+  const double kArea = GatherOptions().lightAreaBeyond;
   const Cfg cfgs[] = {
+      {"nee", Method::B, ColourMode::Sum, 64, 1}, {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 0, kArea, 2.0, 0.025},
       {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 0, 0.0}, {"mis", Method::B, ColourMode::Sum, 64, 4, 16, 0, 0, 0.0},
       {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 16}, {"nee", Method::B, ColourMode::Sum, 64, 4, 16, 0, 64},
       {"links", Method::C, ColourMode::Balance, 64, 1, 1},
@@ -691,12 +721,12 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   };
   for (const Cfg& c : cfgs) {
     Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates, c.control,
-                       c.areaBeyond);
+                       c.areaBeyond, c.guide, c.guideFloor);
     const Agreement a = compareImages(img, ref);
     if (getenv("RG_VERBOSE"))
-      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d area>%g: mean %+.4f%% +- %.4f%% (z %+.2f)\n", c.e.c_str(),
-             methodName(c.m), colourName(c.c), c.K, c.maxRejection, c.candidates, c.control, c.areaBeyond,
-             100 * a.relDiff, 100 * a.relSe, a.z);
+      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d area>%g guide %g: mean %+.4f%% +- %.4f%% (z %+.2f)\n",
+             c.e.c_str(), methodName(c.m), colourName(c.c), c.K, c.maxRejection, c.candidates, c.control,
+             c.areaBeyond, c.guide, 100 * a.relDiff, 100 * a.relSe, a.z);
     // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
     EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
                                   << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";
