@@ -106,15 +106,16 @@ struct GatherOptions {
 
 struct GatherStats {
   uint64_t cameraRays = 0, shadowRays = 0, hemisphereRays = 0;
+  uint64_t guideRays = 0;      ///< the guided hemisphere's: its pre-pass and its grids (RayCounts::guide)
   uint64_t samples = 0;        ///< gather samples: pixels * spp * hitSamples
   uint64_t tablesBuilt = 0;
   double tableBytes = 0;
   double timeRender = 0;
-  double mraysPerSec = 0;     ///< all rays (camera + shadow + hemisphere) per second
+  double mraysPerSec = 0;     ///< all rays (camera + shadow + hemisphere + guide) per second
   RGB mean;                   ///< mean radiance over the image
   double meanStdErr = 0;      ///< per-pixel standard error averaged over pixels and channels
   double raysPerSample() const {
-    return samples ? double(cameraRays + shadowRays + hemisphereRays) / double(samples) : 0.0;
+    return samples ? double(cameraRays + shadowRays + hemisphereRays + guideRays) / double(samples) : 0.0;
   }
 };
 

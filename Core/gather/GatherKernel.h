@@ -30,10 +30,14 @@ struct Element;
 /// Rays cast, by kind.
 struct RayCounts {
   uint64_t camera = 0, shadow = 0, hemisphere = 0;
+  /// Rays that measure the guided hemisphere's grids (HemisphereGuide), and the pre-pass's that
+  /// counts the samples per leaf: none of the image's samples.
+  uint64_t guide = 0;
   RayCounts& operator+=(const RayCounts& o) {
     camera += o.camera;
     shadow += o.shadow;
     hemisphere += o.hemisphere;
+    guide += o.guide;
     return *this;
   }
 };

@@ -48,7 +48,8 @@ const PiecewiseConstant2D& HemisphereGuide::grid(int leaf, RayCounts& rays) cons
 void HemisphereGuide::build(int region, RayCounts& rays) const {
   const Element& e = k_.elements()[size_t(region)];
   Rng rng(hashCombine(seed_ ^ 0x6a09e667f3bcc909ULL, uint64_t(region)), 0x3c6ef372u);
-  SampleContext c(rng, rays);
+  RayCounts own;  // traceCosine counts hemisphere rays: these go to rays.guide
+  SampleContext c(rng, own);
   // The grid: as many cells per side (up to maxCells_) as the budget gives kMinRaysPerCell
   // each, and up to kMaxRaysPerCell rays a cell.
   int n = maxCells_, m = kMaxRaysPerCell;
@@ -107,6 +108,7 @@ void HemisphereGuide::build(int region, RayCounts& rays) const {
   if (mean > 0)
     for (double& v : d) v = floor_ + (1 - floor_) * v / mean;
   grids_[size_t(region)] = PiecewiseConstant2D(n, d);
+  rays.guide += own.hemisphere;
   ++built_;
 }
 

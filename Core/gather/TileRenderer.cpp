@@ -90,7 +90,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   Image img(opt.width, opt.height);
   const int W = opt.width, H = opt.height, T = opt.tile, N = opt.spp, K = opt.hitSamples;
   const int tilesX = (W + T - 1) / T, tilesY = (H + T - 1) / T;
-  std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0};
+  std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0}, nGuide{0};
   const RayScene& rs = kernel.rayScene();
   const auto& el = kernel.elements();
   checkCameraPlacement(cam, rs, el);
@@ -115,7 +115,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     std::vector<float> expected(el.size());
     for (size_t i = 0; i < el.size(); ++i) expected[i] = float(hits[i].load()) * float(N) * float(K);
     g.plan(expected);
-    nCam += uint64_t(W) * uint64_t(H);
+    nGuide += uint64_t(W) * uint64_t(H);
   }
 
   auto renderTile = [&](int tile) {
@@ -203,6 +203,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     nCam += rays.camera;
     nShadow += rays.shadow;
     nHemi += rays.hemisphere;
+    nGuide += rays.guide;
   };
 
   const int total = tilesX * tilesY;
@@ -218,10 +219,11 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   st.cameraRays = nCam;
   st.shadowRays = nShadow;
   st.hemisphereRays = nHemi;
+  st.guideRays = nGuide;
   st.samples = uint64_t(W) * uint64_t(H) * uint64_t(N) * uint64_t(K);
   st.tablesBuilt = kernel.tablesBuilt();
   st.tableBytes = kernel.tableBytes();
-  const double allRays = double(st.cameraRays + st.shadowRays + st.hemisphereRays);
+  const double allRays = double(st.cameraRays + st.shadowRays + st.hemisphereRays + st.guideRays);
   st.mraysPerSec = st.timeRender > 0 ? allRays / st.timeRender * 1e-6 : 0;
   RGB m(0.0);
   double se = 0;

@@ -156,14 +156,14 @@ std::string gatherSummaryText(const GatherReport& g) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "  gather    %s%s%s%s%s, %dx%d, %d spp x %d per hit: %.3f s, %.2f Mrays/s (camera %llu, shadow %llu,"
-                " hemisphere %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
+                " hemisphere %llu, guide %llu; %.2f rays/sample), %llu sampling tables (%.2f MiB)\n"
                 "  image     mean radiance (%.4g, %.4g, %.4g), mean per-pixel std error %.4g\n"
                 "  wrote     %s%s%s\n",
                 go.estimator.c_str(), e.usesMethod ? " method " : "", e.usesMethod ? methodName(go.method) : "",
                 e.usesColour ? (go.colour == ColourMode::Sum ? " colour sum" : " colour balance") : "",
                 resampled.c_str(), go.width,
                 go.height, go.spp, go.hitSamples, gs.timeRender, gs.mraysPerSec, (unsigned long long)gs.cameraRays,
-                (unsigned long long)gs.shadowRays, (unsigned long long)gs.hemisphereRays, gs.raysPerSample(),
+                (unsigned long long)gs.shadowRays, (unsigned long long)gs.hemisphereRays, (unsigned long long)gs.guideRays, gs.raysPerSample(),
                 (unsigned long long)gs.tablesBuilt, gs.tableBytes / 1048576.0, gs.mean.r, gs.mean.g, gs.mean.b,
                 gs.meanStdErr, g.imageFile.c_str(), png ? ", " : "", png ? g.pngFile.c_str() : "");
   return buf;
@@ -193,7 +193,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"guide_cells", go.guideCells},
                  {"guide_floor", go.guideFloor},
                  {"seed", go.seed},
-                 {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}}},
+                 {"rays", {{"camera", gs.cameraRays}, {"shadow", gs.shadowRays}, {"hemisphere", gs.hemisphereRays}, {"guide", gs.guideRays}}},
                  {"rays_per_sample", gs.raysPerSample()},
                  {"mrays_per_s", gs.mraysPerSec},
                  {"tables_built", gs.tablesBuilt},

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 STYLE = {
     "mitsuba": dict(color="black", marker="s", ls="-", lw=2),
     "nee": dict(color="tab:blue", marker="o", lw=2),
+    "nee cosine": dict(color="tab:cyan", marker="o", ls="--"),
     "nee K2": dict(color="tab:blue", marker="s", ls="--"),
     "nee K3": dict(color="navy", marker="^", ls=":"),
     "mis": dict(color="teal", marker="h", ls="-"),
@@ -144,7 +145,8 @@ def plot_summary(J, path):
     fig, axs = plt.subplots(1, len(names), figsize=(5 * len(names), 4.2), squeeze=False)
     for ax, name in zip(axs[0], names):
         S = J["scenes"][name]
-        sub = {"gather": {k: v for k, v in S["gather"].items() if k in ("nee", "nee K2", "nee K3", "mis", "links B")},
+        sub = {"gather": {k: v for k, v in S["gather"].items()
+                          if k in ("nee", "nee cosine", "nee K2", "nee K3", "mis", "links B")},
                "mitsuba": S["mitsuba"], "reference": S["reference"]}
         _curves_axes(ax, sub, "wall_s", True, name)
         ax.set_xlabel("wall time, end to end [s]")
@@ -293,7 +295,7 @@ def update_readme(J, out, src):
          "| scene | setting | 64 spp: rel. RMSE | mean/ref | worst 1% share | time | time to 2% |",
          "|---|---|---|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee K2", "nee K3", "mis", "links B", "mitsuba"):
+        for label in ("nee", "nee cosine", "nee K2", "nee K3", "mis", "links B", "mitsuba"):
             pts = S["mitsuba"] if label == "mitsuba" else S["gather"].get(label, [])
             p = next((q for q in pts if q["spp"] == 64), None)
             if not p:

@@ -42,6 +42,7 @@ GATHER = [
     # label, radgather render arguments, highest spp (full mode)
     ("hemisphere", ["--estimator", "hemisphere"], 256),
     ("nee", ["--estimator", "nee"], 1024),
+    ("nee cosine", ["--estimator", "nee", "--guide", "0"], 256),  # before the guided hemisphere
     ("nee K2", ["--estimator", "nee", "--bounces", "2"], 256),
     ("nee K3", ["--estimator", "nee", "--bounces", "3"], 64),
     ("mis", ["--estimator", "mis"], 256),
