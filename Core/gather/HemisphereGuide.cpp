@@ -55,9 +55,10 @@ void HemisphereGuide::build(int region, RayCounts& rays) const {
   int n = maxCells_, m = kMaxRaysPerCell;
   if (!budget_.empty()) {
     const double b = budget_[size_t(region)];
-    n = std::min(maxCells_, static_cast<int>(std::sqrt(b / kMinRaysPerCell)));
+    // (clamped as doubles: a budget can exceed an int's range)
+    n = static_cast<int>(std::min(double(maxCells_), std::sqrt(b / kMinRaysPerCell)));
     if (n < kMinCells) return;  // the cosine hemisphere (an empty grid)
-    m = std::clamp(static_cast<int>(b / (double(n) * n)), kMinRaysPerCell, kMaxRaysPerCell);
+    m = static_cast<int>(std::clamp(b / (double(n) * n), double(kMinRaysPerCell), double(kMaxRaysPerCell)));
   }
   // Each cell's value: the mean of sum-of-channels L~ - L~e over m rays into the cell, from
   // points spread over the region (a rank-1 lattice on the element's square, shifted at random

@@ -31,7 +31,7 @@ public:
   /// ancestor. Without a plan every leaf has a full grid of its own.
   void plan(const std::vector<float>& samplesPerLeaf) const;
   /// The element whose grid leaf uses.
-  int region(int leaf) const { return region_.empty() ? leaf : region_[size_t(leaf)]; }
+  int region(int leaf) const { return region_.empty() || region_[size_t(leaf)] < 0 ? leaf : region_[size_t(leaf)]; }
   /// The leaf's grid (its region's); its rays are counted in `rays` (of the sample that first needs it). A
   /// grid of no cells is the uniform density (the cosine hemisphere).
   const PiecewiseConstant2D& grid(int leaf, RayCounts& rays) const;
