@@ -110,7 +110,6 @@ void HemisphereGuide::build(int region, RayCounts& rays) const {
     for (double& v : d) v = floor_ + (1 - floor_) * v / mean;
   grids_[size_t(region)] = PiecewiseConstant2D(n, d);
   rays.guide += own.hemisphere;
-  ++built_;
 }
 
 } // namespace rg

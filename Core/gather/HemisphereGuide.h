@@ -35,7 +35,6 @@ public:
   /// The leaf's grid (its region's); its rays are counted in `rays` (of the sample that first needs it). A
   /// grid of no cells is the uniform density (the cosine hemisphere).
   const PiecewiseConstant2D& grid(int leaf, RayCounts& rays) const;
-  uint64_t gridsBuilt() const { return built_; }
   /// Rays per cell; a grid of fewer than kMinCells x kMinCells cells is not built (the cosine
   /// hemisphere instead: a coarser one, from so few rays, would mostly add noise).
   static constexpr int kMaxRaysPerCell = 16, kMinRaysPerCell = 4, kMinCells = 4;
@@ -52,7 +51,6 @@ private:
   mutable std::vector<PiecewiseConstant2D> grids_;
   mutable std::unique_ptr<std::once_flag[]> once_;
   mutable std::unique_ptr<std::atomic<bool>[]> ready_;  // the fast path past call_once
-  mutable std::atomic<uint64_t> built_{0};
 };
 
 } // namespace rg

@@ -94,6 +94,16 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   const RayScene& rs = kernel.rayScene();
   const auto& el = kernel.elements();
   checkCameraPlacement(cam, rs, el);
+  // The gather point that the camera ray in direction d sees: false for a miss or a back side.
+  auto cameraPoint = [&](const Vec3& d, GatherPoint& p) {
+    const auto h = rs.intersect(cam.eye, d);
+    if (h.prim < 0 || glm::dot(d, el[h.prim].normal) >= 0) return false;
+    const Element& pe = el[h.prim];
+    p.x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;  // onto the plane
+    p.leaf = kernel.locateLeaf(h.prim, p.x);
+    p.n = el[p.leaf].normal;
+    return true;
+  };
 
   tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
   if (g.wantsCoverage()) {
@@ -103,12 +113,9 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     arena.execute([&] {
       tbb::parallel_for(0, H, [&](int py) {
         for (int px = 0; px < W; ++px) {
-          const Vec3 d = cam.direction(px + 0.5, py + 0.5);
-          const auto h = rs.intersect(cam.eye, d);
-          if (h.prim < 0 || glm::dot(d, el[h.prim].normal) >= 0) continue;
-          const Element& pe = el[h.prim];
-          const Vec3 x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;
-          hits[size_t(kernel.locateLeaf(h.prim, x))].fetch_add(1, std::memory_order_relaxed);
+          GatherPoint p;
+          if (cameraPoint(cam.direction(px + 0.5, py + 0.5), p))
+            hits[size_t(p.leaf)].fetch_add(1, std::memory_order_relaxed);
         }
       });
     });
@@ -157,14 +164,9 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
         for (int i = 0; i < N; ++i) {
           Vec3 d = cam.direction(px + pix[2 * i], py + pix[2 * i + 1]);
           ++rays.camera;
-          auto h = rs.intersect(cam.eye, d);
           RGB v(0.0);
-          if (h.prim >= 0 && glm::dot(d, el[h.prim].normal) < 0) {
-            const Element& pe = el[h.prim];
-            GatherPoint p;
-            p.x = h.p - glm::dot(h.p - pe.poly.v[0], pe.normal) * pe.normal;  // onto the plane
-            p.leaf = kernel.locateLeaf(h.prim, p.x);
-            p.n = el[p.leaf].normal;
+          GatherPoint p;
+          if (cameraPoint(d, p)) {
             SampleContext c(rng, rays);
             if (K == 1 || g.isDisplay()) {
               take(c, order[i]);
