@@ -130,15 +130,36 @@ ReceiverFormFactors::ReceiverFormFactors(const Polygon& r, int order)
   gaussPoints(r, order, base_);
   if (nearOrder(order) != order) gaussPoints(r, nearOrder(order), near_);
   else near_ = base_;
+  if (order > 2) gaussPoints(r, 2, mid_);
+  else mid_ = base_;
 }
 
-double ReceiverFormFactors::to(const Polygon& s) const {
+PreparedSource::PreparedSource(const Polygon& p) : poly(&p), front(p) {
+  for (int k = 0; k < p.n; ++k) radius = std::max(radius, glm::length(p.v[size_t(k)] - front.centre));
+}
+
+double ReceiverFormFactors::ratio(const Polygon& s) const {
+  return radius_ > 0 ? distanceToPolygon(centroid_, s) / radius_ : HUGE_VAL;
+}
+
+double ReceiverFormFactors::ratio(const PreparedSource& s) const {
+  if (!(radius_ > 0)) return HUGE_VAL;
+  if (s.front.valid) {
+    const double bound = (glm::length(centroid_ - s.front.centre) - s.radius) / radius_;
+    if (bound >= kFarRatio) return bound;
+  }
+  return distanceToPolygon(centroid_, *s.poly) / radius_;
+}
+
+double ReceiverFormFactors::to(const PreparedSource& src, double ratio, Tier tier) const {
   // As formFactorPolygonPolygon: the same points in the same order, summed the same way.
-  const std::vector<QuadPoint>& pts = distanceToPolygon(centroid_, s) < 2 * radius_ ? near_ : base_;
-  const FrontTest front(s);
+  const Polygon& s = *src.poly;
+  if (ratio >= kNearRatio && tier == Tier::Far && base_.size() > 1)
+    return formFactorPointPolygon(centroid_, normal_, s, src.front);  // the centroid, exact to degree 1
+  const std::vector<QuadPoint>& pts = ratio < kNearRatio ? near_ : tier == Tier::Mid || tier == Tier::Far ? mid_ : base_;
   double sum = 0, wsum = 0;
   for (const auto& q : pts) {
-    sum += q.w * formFactorPointPolygon(q.p, normal_, s, front);
+    sum += q.w * formFactorPointPolygon(q.p, normal_, s, src.front);
     wsum += q.w;
   }
   return wsum > 0 ? sum / wsum : 0.0;

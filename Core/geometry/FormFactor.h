@@ -40,13 +40,50 @@ int nearFieldOrder(const Polygon& receiver, const Polygon& source, int order);
 /// One receiver's form factors to many sources: formFactorPolygonPolygon(receiver, source,
 /// nearFieldOrder(receiver, source, order)), the same numbers, with the receiver's two rules,
 /// centroid, radius and normal prepared once.
+///
+/// For many sources at once (the closure correction, radiosity/Closure.cpp) the receiver can
+/// also take a lower rule for all of its sources that are not near, chosen from the nearest of
+/// them: a point form factor averaged over a receiver of radius r from a source at distance d
+/// varies as (r/d)^2 at most, so far from every source fewer points do. One rule for all of a
+/// receiver's sources keeps their sum what it must be: in a closed scene the point form
+/// factors sum to 1 at every point, so any single rule's sum is 1 (a closed furnace stays exact).
+/// The tiers, with the largest relative error of one pair's form factor against an order-8
+/// rule over 4,000 random pairs at the tier's nearest ratio (receivers of either shape, sources
+/// of 0.2-20 radii, any orientation): the base rule (3) at 2 radii 1.7e-3 (the near rule takes
+/// over below), order 2 from 8 radii 6.2e-4, the centroid from 64 radii 3.4e-4
+/// (FormFactor.ReceiverTiersAreAccurateFromTheirRatio).
+/// A source polygon prepared for many receivers: its front test and a sphere about the front
+/// test's centre (the vertex average) that holds it.
+struct PreparedSource {
+  explicit PreparedSource(const Polygon& p);
+  const Polygon* poly;
+  FrontTest front;
+  double radius = 0;
+};
+
 class ReceiverFormFactors {
 public:
+  enum class Tier : uint8_t { Base = 0, Mid = 1, Far = 2 };
+  static constexpr double kNearRatio = 2, kMidRatio = 8, kFarRatio = 64;
   ReceiverFormFactors(const Polygon& receiver, int order);
-  double to(const Polygon& source) const;
+  double to(const Polygon& source) const { return to(source, ratio(source), Tier::Base); }
+  /// The distance from the receiver's centroid to source, in receiver radii.
+  double ratio(const Polygon& source) const;
+  /// The same, or a lower bound of it when that is already kFarRatio or more (from the
+  /// source's sphere: the tier and the near test come out the same).
+  double ratio(const PreparedSource& source) const;
+  /// The tier for a receiver whose nearest source that is not near (ratio >= kNearRatio) is
+  /// at `nearest` radii.
+  static Tier tierFor(double nearest) {
+    return nearest >= kFarRatio ? Tier::Far : nearest >= kMidRatio ? Tier::Mid : Tier::Base;
+  }
+  /// F(receiver -> source), source at `ratio` radii: the near rule below kNearRatio, else the
+  /// tier's (never above the base order).
+  double to(const Polygon& source, double ratio, Tier tier) const { return to(PreparedSource(source), ratio, tier); }
+  double to(const PreparedSource& source, double ratio, Tier tier) const;
 
 private:
-  std::vector<QuadPoint> base_, near_;
+  std::vector<QuadPoint> base_, near_, mid_;
   Vec3 centroid_, normal_;
   double radius_ = 0;
 };

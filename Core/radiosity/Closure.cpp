@@ -8,6 +8,8 @@
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <optional>
 
 namespace rg {
@@ -25,7 +27,9 @@ namespace rg {
 // receiver or its source), and the point form factor is additive over a polygon's pieces, so a
 // patch tiled whole is evaluated once, as a patch: the cost is leaves x source patches, not
 // leaves x links. (A patch tiled only in part, where cluster-receiver links carry the rest, is
-// evaluated piece by piece.)
+// evaluated piece by piece.) Each leaf takes one quadrature rule for all its sources that are
+// not near (ReceiverFormFactors::tierFor): few points where every source is far, and the same
+// rule for all keeps a closed scene's sum at 1.
 void RadiositySolver::computeClosure(bool keep) {
   const auto t0 = std::chrono::steady_clock::now();
   closureR_.clear();
@@ -40,9 +44,19 @@ void RadiositySolver::computeClosure(bool keep) {
   struct Piece {
     int patch, link;
   };
-  if (keep) ownFF_.resize(size_t(ne));
+  if (keep) {
+    ownFF_.resize(size_t(ne));
+    ownTier_.resize(size_t(ne), kNoTier);
+    ownNearest_.resize(size_t(ne), HUGE_VAL);
+  }
+  std::vector<PreparedSource> patchSource;
+  patchSource.reserve(size_t(stats_.patches));
+  for (int p = 0; p < stats_.patches; ++p) patchSource.emplace_back(el[size_t(p)].poly);
   struct Scratch {
     std::vector<Piece> pieces;
+    std::vector<int32_t> key;
+    std::vector<double> ratio;
+    std::vector<char> whole;
     std::vector<std::pair<int32_t, double>> added;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
@@ -52,40 +66,85 @@ void RadiositySolver::computeClosure(bool keep) {
     for (int e = range.begin(); e < range.end(); ++e) {
       const Element& leaf = el[size_t(e)];
       if (!leaf.isLeaf() || leaf.parent < 0) continue;  // a patch's links are its own
-      // F(leaf -> source polygon), from the cache or evaluated (and then added to it).
-      std::optional<ReceiverFormFactors> ownFF;  // prepared at the first pair not in the cache
-      static const std::vector<std::pair<int32_t, double>> none;
-      const auto& cache = size_t(e) < ownFF_.size() ? ownFF_[size_t(e)] : none;
-      sc.added.clear();
-      auto own = [&](int32_t key, const Polygon& source) {
-        auto it = std::lower_bound(cache.begin(), cache.end(), std::make_pair(key, -1.0));
-        if (it != cache.end() && it->first == key) return it->second;
-        if (!ownFF) ownFF.emplace(leaf.poly, opt_.quadOrder);
-        const double o = ownFF->to(source);
-        sc.added.emplace_back(key, o);
-        return o;
-      };
       pieces.clear();
       for (int a = e; a >= 0; a = el[size_t(a)].parent)
         for (int i = sol_.linkOffset_[size_t(a)]; i < sol_.linkOffset_[size_t(a) + 1]; ++i)
           if (!sol_.links_[size_t(i)].fromCluster()) pieces.push_back({el[size_t(sol_.links_[size_t(i)].source)].patch, i});
       std::sort(pieces.begin(), pieces.end(),
                 [](const Piece& x, const Piece& y) { return x.patch != y.patch ? x.patch < y.patch : x.link < y.link; });
+      // A run of pieces from one source patch is evaluated as the patch when it tiles the patch
+      // whole, else piece by piece (keys: p for patch p, -1 - s for element s). The leaf takes one
+      // rule for all (ReceiverFormFactors::tierFor, from the nearest source that is not near): the
+      // values kept from an earlier solve hold, with the nearest ratio they saw, unless the new
+      // sources call for another tier, when all are evaluated afresh.
+      std::optional<ReceiverFormFactors> ff;  // prepared at the first pair not in the cache
+      auto prepared = [&]() -> const ReceiverFormFactors& {
+        if (!ff) ff.emplace(leaf.poly, opt_.quadOrder);
+        return *ff;
+      };
+      auto whole = [&](size_t i, size_t j) {
+        double area = 0;
+        for (size_t k = i; k < j; ++k) area += el[size_t(sol_.links_[size_t(pieces[k].link)].source)].area;
+        const double pa = el[size_t(pieces[i].patch)].area;
+        return std::abs(area - pa) <= 1e-9 * pa;
+      };
+      static const std::vector<std::pair<int32_t, double>> none;
+      const bool hadCache = size_t(e) < ownFF_.size() && ownTier_[size_t(e)] != kNoTier;
+      const auto& kept = hadCache ? ownFF_[size_t(e)] : none;
+      auto inKept = [&](int32_t key) {
+        auto it = std::lower_bound(kept.begin(), kept.end(), std::make_pair(key, -1.0));
+        return it != kept.end() && it->first == key ? &it->second : nullptr;
+      };
+      // Per piece: its polygon's key and ratio (a whole run's at its first piece; NaN: not
+      // measured, the value is kept).
+      sc.key.assign(pieces.size(), 0);
+      sc.ratio.assign(pieces.size(), std::numeric_limits<double>::quiet_NaN());
+      sc.whole.assign(pieces.size(), 0);
+      auto sourceOf = [&](size_t k) {
+        return sc.key[k] >= 0 ? patchSource[size_t(sc.key[k])] : PreparedSource(el[size_t(-1 - sc.key[k])].poly);
+      };
+      double nearest = hadCache ? ownNearest_[size_t(e)] : HUGE_VAL;
+      auto measure = [&](size_t k) {
+        sc.ratio[k] = prepared().ratio(sourceOf(k));
+        if (sc.ratio[k] >= ReceiverFormFactors::kNearRatio) nearest = std::min(nearest, sc.ratio[k]);
+      };
+      for (size_t i = 0; i < pieces.size();) {
+        size_t j = i;
+        while (j < pieces.size() && pieces[j].patch == pieces[i].patch) ++j;
+        const bool w = whole(i, j);
+        sc.whole[i] = w;
+        for (size_t k = i; k < (w ? i + 1 : j); ++k) {
+          sc.key[k] = w ? pieces[i].patch : -1 - sol_.links_[size_t(pieces[k].link)].source;
+          if (!inKept(sc.key[k])) measure(k);
+        }
+        i = j;
+      }
+      const auto tier = ReceiverFormFactors::tierFor(nearest);
+      const bool cached = hadCache && ownTier_[size_t(e)] == uint8_t(tier);
+      sc.added.clear();  // (another tier than the kept values': every value afresh)
+      auto own = [&](size_t k) {
+        if (cached)
+          if (const double* v = inKept(sc.key[k])) return *v;
+        const PreparedSource src = sourceOf(k);
+        if (std::isnan(sc.ratio[k])) sc.ratio[k] = prepared().ratio(src);
+        const double o = prepared().to(src, sc.ratio[k], tier);
+        sc.added.emplace_back(sc.key[k], o);
+        return o;
+      };
       double hier = 0, ownSum = 0, num[2] = {0, 0}, den[2] = {0, 0};  // unweighted; weighted, per group
       for (size_t i = 0; i < pieces.size();) {
         size_t j = i;
-        double area = 0, f = 0, fv = 0;
+        double f = 0, fv = 0;
         for (; j < pieces.size() && pieces[j].patch == pieces[i].patch; ++j) {
           const Link& l = sol_.links_[size_t(pieces[j].link)];
-          area += el[size_t(l.source)].area;
           f += l.F;
           fv += l.transport();
         }
         const Element& patch = el[size_t(pieces[i].patch)];
         const int g = patch.Le.maxc() > 0;  // the group: emitting sources or the others
         hier += f;
-        if (std::abs(area - patch.area) <= 1e-9 * patch.area) {
-          const double o = own(pieces[i].patch, patch.poly);
+        if (sc.whole[i]) {
+          const double o = own(i);
           const double w = lit ? patch.L.sum() : 1.0;
           ownSum += o;
           if (f > 0) {
@@ -95,7 +154,7 @@ void RadiositySolver::computeClosure(bool keep) {
         } else {
           for (size_t k = i; k < j; ++k) {
             const Link& l = sol_.links_[size_t(pieces[k].link)];
-            const double o = own(-1 - l.source, el[size_t(l.source)].poly);
+            const double o = own(k);
             const double w = lit ? el[size_t(l.source)].L.sum() : 1.0;
             ownSum += o;
             num[g] += w * o * double(l.vis);
@@ -105,9 +164,12 @@ void RadiositySolver::computeClosure(bool keep) {
         i = j;
       }
       if (keep && !sc.added.empty()) {
-        auto& kept = ownFF_[size_t(e)];
-        kept.insert(kept.end(), sc.added.begin(), sc.added.end());
-        std::sort(kept.begin(), kept.end());
+        auto& store = ownFF_[size_t(e)];
+        if (!cached) store.clear();  // another tier's
+        store.insert(store.end(), sc.added.begin(), sc.added.end());
+        std::sort(store.begin(), store.end());
+        ownTier_[size_t(e)] = uint8_t(tier);
+        ownNearest_[size_t(e)] = nearest;
       }
       if (hier > 0 && ownSum > 0) raw[size_t(e)] = hier / ownSum;
       for (int g = 0; g < 2; ++g)

@@ -605,6 +605,8 @@ void RadiositySolver::solveSystem(double tol, bool last) {
     // Past this much work the steering solves go without the correction (the oracle needs no
     // more) and the last one evaluates it afresh, once per pair, keeping nothing.
     std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
+    std::vector<uint8_t>().swap(ownTier_);
+    std::vector<double>().swap(ownNearest_);
     steerClosure_ = false;
   }
   if (last || steerClosure_) {
@@ -700,6 +702,8 @@ void RadiositySolver::solve() {
     stats_.timeSolve += since(t);
     sol_.buildIndex();
     std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
+    std::vector<uint8_t>().swap(ownTier_);
+    std::vector<double>().swap(ownNearest_);
     stats_.timeTotal = since(t0);
   });
   report(1.0, "done");

@@ -263,6 +263,7 @@ std::vector<double> RadiositySolution::clusterReceiverTransport() const {
 
 void RadiositySolution::pullClusters() {
   const size_t nc = size_t(clusters_.size());
+  if (seenOffset_.size() != nc + 1) prepareSeen();
   clusterL_.resize(nc);
   clusterA_.resize(nc);
   clusterLmax_.resize(nc);
@@ -325,31 +326,46 @@ namespace {
 constexpr int kSeenDepth = 4;
 }  // namespace
 
+void RadiositySolution::prepareSeen() {
+  const int nc = clusters_.size();
+  seenOffset_.assign(size_t(nc) + 1, 0);
+  seenNodes_.clear();
+  nodeCentre_.resize(size_t(nc));
+  for (int c = 0; c < nc; ++c) {
+    const Bounds& b = clusters_.node(c).box;
+    nodeCentre_[size_t(c)] = 0.5 * (b.lo + b.hi);
+    int stack[kSeenDepth + 2], depth[kSeenDepth + 2], top = 0;
+    stack[top] = c;
+    depth[top++] = 0;
+    while (top > 0) {
+      --top;
+      const int k = stack[top], d = depth[top];
+      if (k < 0 || d == kSeenDepth) {
+        seenNodes_.push_back(k);
+        continue;
+      }
+      for (int ch : clusters_.node(k).child) {
+        stack[top] = ch;
+        depth[top++] = d + 1;
+      }
+    }
+    seenOffset_[size_t(c) + 1] = int(seenNodes_.size());
+  }
+  patchCentroid_.resize(mesh_ ? mesh_->patches.size() : 0);
+  for (size_t p = 0; p < patchCentroid_.size(); ++p) patchCentroid_[p] = elements_[p].poly.centroid();
+}
+
 template <class ReceiverFactor>
 RGB RadiositySolution::radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv) const {
-  int nodes[1 << kSeenDepth], m = 0;
-  int stack[kSeenDepth + 2], depth[kSeenDepth + 2], top = 0;
-  stack[top] = c;
-  depth[top++] = 0;
-  while (top > 0) {
-    --top;
-    const int k = stack[top], d = depth[top];
-    if (k < 0 || d == kSeenDepth) {
-      nodes[m++] = k;
-      continue;
-    }
-    for (int ch : clusters_.node(k).child) {
-      stack[top] = ch;
-      depth[top++] = d + 1;
-    }
-  }
+  const int* nodes = seenNodes_.data() + seenOffset_[size_t(c)];
+  const int m = seenOffset_[size_t(c) + 1] - seenOffset_[size_t(c)];
   RGB num(0.0);
   double den = 0;
   for (int i = 0; i < m; ++i) {
     const int k = nodes[i];
     if (k < 0) {
       const Element& e = elements_[size_t(-1 - k)];
-      const Vec3 w = x - e.poly.centroid();
+      const Vec3 w = x - patchCentroid_[size_t(-1 - k)];
       const double d2 = glm::dot(w, w);
       if (!(d2 > 0)) continue;
       const double len = std::sqrt(d2);
@@ -360,8 +376,7 @@ RGB RadiositySolution::radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv)
       den += aw * g;
       continue;
     }
-    const ClusterNode& nd = clusters_.node(k);
-    const Vec3 w = x - 0.5 * (nd.box.lo + nd.box.hi);
+    const Vec3 w = x - nodeCentre_[size_t(k)];
     const double d2 = glm::dot(w, w);
     if (!(d2 > 0)) continue;
     const double len = std::sqrt(d2);

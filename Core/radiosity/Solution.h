@@ -194,6 +194,11 @@ private:
   /// Per cluster: the same sums of A * exposure (the weights of clusterRadiance).
   std::vector<std::array<double, 7>> clusterA_;
   std::vector<double> clusterLmax_;
+  /// radianceSeen's geometry, prepared by pullClusters: per cluster its nodes kSeenDepth levels
+  /// down (CSR, in the order of the walk), each node's box centre, and each patch's centroid.
+  std::vector<int> seenOffset_, seenNodes_;
+  std::vector<Vec3> nodeCentre_, patchCentroid_;
+  void prepareSeen();
   std::vector<double> exposure_;  ///< per patch (empty: all 1)
   size_t clusterLinks_ = 0;    ///< links with a cluster source (counted by buildIndex)
   size_t clusterReceiverLinks_ = 0;  ///< links with a cluster receiver

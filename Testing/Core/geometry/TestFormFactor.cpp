@@ -1,5 +1,8 @@
 #include "geometry/FormFactor.h"
 #include <gtest/gtest.h>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 using namespace rg;
@@ -125,4 +128,62 @@ TEST(FormFactor, ClippingAtTheHorizon) {
   ASSERT_LT(full.normal().x, 0);
   EXPECT_NEAR(formFactorPointPolygon(x, n, full), formFactorPointPolygon(x, n, upper), 1e-15);
   EXPECT_GT(formFactorPointPolygon(x, n, upper), 0.0);
+}
+
+// ReceiverFormFactors' lower rules (the closure correction's tiers): at each tier's nearest
+// ratio, over random pairs (receiver quads and triangles, sources 0.2-20 receiver radii across
+// at any orientation facing it), the relative error of the form factor against an order-8 rule
+// stays below 1e-3, and below the base rule's own error at the near rule's ratio (2.2e-3 here),
+// which the solver accepts already. Each lower tier nearer than its ratio fails the bound
+// (measured: order 2 at 4 radii 4.5e-3, the centroid at 16 radii about 5e-3), and the test
+// checks that too, so that it can tell a tier set too low.
+TEST(FormFactor, ReceiverTiersAreAccurateFromTheirRatio) {
+  using RFF = ReceiverFormFactors;
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> U(0, 1);
+  struct Case { RFF::Tier tier; double ratio; double worst = 0; };
+  Case cases[] = {{RFF::Tier::Base, RFF::kNearRatio}, {RFF::Tier::Mid, RFF::kMidRatio}, {RFF::Tier::Far, RFF::kFarRatio},
+                  {RFF::Tier::Mid, RFF::kMidRatio / 2}, {RFF::Tier::Far, RFF::kFarRatio / 4}};
+  for (int t = 0; t < 1500; ++t) {
+    Polygon r;
+    const double ax = 0.5 + U(rng), ay = 0.5 + U(rng);
+    if (t % 2) r = quad(Vec3(0, 0, 0), Vec3(ax, 0, 0), Vec3(ax, ay, 0), Vec3(0, ay, 0));
+    else {
+      r.n = 3;
+      r.v = {Vec3(0, 0, 0), Vec3(ax, 0, 0), Vec3(U(rng) * ax, ay, 0), Vec3(0.0)};
+    }
+    const RFF ff(r, 3);
+    const Vec3 c = r.centroid();
+    double rad = 0;
+    for (int i = 0; i < r.n; ++i) rad = std::max(rad, glm::length(r.v[size_t(i)] - c));
+    const double size = rad * (0.2 + 20 * U(rng) * U(rng));
+    const double th = std::acos(0.05 + 0.95 * U(rng)), ph = 2 * M_PI * U(rng);
+    const Vec3 dir(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+    const Vec3 n = glm::normalize(-dir + 0.8 * Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
+    const Vec3 a = glm::normalize(glm::cross(n, std::abs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0))), b = glm::cross(n, a);
+    for (Case& k : cases) {
+      // The source square with its nearest point about k.ratio radii from the centroid.
+      Polygon s = quad(Vec3(0.0), size * a, size * (a + b), size * b);
+      Vec3 off = c + dir * (k.ratio * rad + 0.75 * size) - 0.5 * size * (a + b);
+      for (int i = 0; i < 4; ++i) s.v[size_t(i)] += off;
+      if (glm::dot(c - s.v[0], s.normal()) <= 0) std::swap(s.v[1], s.v[3]);
+      // Scale the offset so that the ratio the receiver measures is the tier's own.
+      const double q = ff.ratio(s);
+      if (!(q > 0)) continue;
+      const double grow = (k.ratio - q) * rad;
+      for (int i = 0; i < 4; ++i) s.v[size_t(i)] += grow * dir;
+      const double ratio = ff.ratio(s);
+      if (std::abs(ratio / k.ratio - 1) > 0.05) continue;  // (the nearest point moved sideways)
+      const double ref = formFactorPolygonPolygon(r, s, 8);
+      if (!(ref > 1e-12)) continue;
+      k.worst = std::max(k.worst, std::abs(ff.to(s, std::max(ratio, RFF::kNearRatio), k.tier) / ref - 1));
+    }
+  }
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_LT(cases[i].worst, 1e-3) << "tier " << i << " at " << cases[i].ratio << " radii";
+    EXPECT_LT(cases[i].worst, cases[0].worst) << "tier " << i;
+  }
+  for (int i = 3; i < 5; ++i) EXPECT_GT(cases[i].worst, 1e-3) << "tier " << int(cases[i].tier) << " at " << cases[i].ratio;
+  if (getenv("RG_VERBOSE"))
+    for (const Case& k : cases) printf("tier %d at %g radii: worst %.2e\n", int(k.tier), k.ratio, k.worst);
 }

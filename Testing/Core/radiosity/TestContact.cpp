@@ -53,8 +53,9 @@ double accurateFormFactor(const Polygon& r, const Polygon& s) {
 }  // namespace
 
 // The solution at the crease. With the closure correction, a floor leaf gathers exactly its own
-// quadrature of F(leaf -> B), patch by patch of B (order 3, or 6 for B's patches near the leaf:
-// nearFieldOrder; B's radiance is its emission, 1): L = 0.5 F_q(leaf -> B), to rounding. That
+// quadrature of F(leaf -> B), patch by patch of B (order 3, or 6 for B's patches near the leaf,
+// or the leaf's lower tier where all of B is far: ReceiverFormFactors; B's radiance is its
+// emission, 1): L = 0.5 F_q(leaf -> B), to rounding. That
 // quadrature's error next to the shared edge (where the point form factor has a d log d term)
 // must stay within the 1e-2 column-closure defect stated in TestLights.cpp; it is computed here
 // against an 8 x 8 x order-8 rule for every leaf.
@@ -84,11 +85,17 @@ TEST(RadiosityStability, CreaseLeavesAreTheirQuadratureOfTheExactFormFactor) {
       EXPECT_NEAR(e.L.r, 1.0, 1e-12);
       continue;
     }
-    // The leaf's own rule for each of B's patches (a higher order for the near ones).
+    // The leaf's own rule for each of B's patches (a higher order for the near ones; for the
+    // others the leaf's one tier, from the nearest of them).
+    const ReceiverFormFactors ff(e.poly, o.quadOrder);
+    double nearest = HUGE_VAL;
+    for (const Patch& p : mesh.patches)
+      if (mesh.materials[size_t(p.material)].emission.r > 0 && ff.ratio(p.poly) >= ReceiverFormFactors::kNearRatio)
+        nearest = std::min(nearest, ff.ratio(p.poly));
+    const auto tier = ReceiverFormFactors::tierFor(nearest);
     double f3 = 0;
     for (const Patch& p : mesh.patches)
-      if (mesh.materials[size_t(p.material)].emission.r > 0)
-        f3 += formFactorPolygonPolygon(e.poly, p.poly, nearFieldOrder(e.poly, p.poly, o.quadOrder));
+      if (mesh.materials[size_t(p.material)].emission.r > 0) f3 += ff.to(p.poly, ff.ratio(p.poly), tier);
     const double exact = accurateFormFactor(e.poly, wall);
     EXPECT_NEAR(e.L.r, 0.5 * f3, 1e-9 * std::max(1.0, f3)) << "leaf at " << e.poly.centroid().x;
     const double q = std::abs(f3 / exact - 1);
