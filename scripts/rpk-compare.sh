@@ -296,10 +296,12 @@ PY
 MEMKB=$(( MEMGB * 1024 * 1024 ))
 
 # --- does RadGather's reader take the scene? (parse + mesh only: `export`) ------------------
+# Meshed with the timed run's --contact-gap: at the default, 1e-3, imprinting the hospital's
+# contacts alone took minutes before either timed run.
 rg_reads() {  # FILE -> 0 if it parses; message in $OUT/runs/<name>.reader.txt
   local f="$1" tag; tag="$(basename "$f" .mgf)"
   local tmp; tmp="$(mktemp -d)"
-  if "$RG" export "$f" --dir "$tmp" >"$OUT/runs/$tag.reader.txt" 2>&1; then rm -rf "$tmp"; return 0; fi
+  if "$RG" export "$f" --contact-gap "$CGAP" --dir "$tmp" >"$OUT/runs/$tag.reader.txt" 2>&1; then rm -rf "$tmp"; return 0; fi
   rm -rf "$tmp"; return 1
 }
 

@@ -37,21 +37,6 @@ double formFactorPolygonPolygon(const Polygon& receiver, const Polygon& source, 
 /// (RadiosityStability.GrazingEmitter: 1.1% of the balance at order 3 and eps 5e-5).
 int nearFieldOrder(const Polygon& receiver, const Polygon& source, int order);
 
-/// One receiver's form factors to many sources: formFactorPolygonPolygon(receiver, source,
-/// nearFieldOrder(receiver, source, order)), the same numbers, with the receiver's two rules,
-/// centroid, radius and normal prepared once.
-///
-/// For many sources at once (the closure correction, radiosity/Closure.cpp) the receiver can
-/// also take a lower rule for all of its sources that are not near, chosen from the nearest of
-/// them: a point form factor averaged over a receiver of radius r from a source at distance d
-/// varies as (r/d)^2 at most, so far from every source fewer points do. One rule for all of a
-/// receiver's sources keeps their sum what it must be: in a closed scene the point form
-/// factors sum to 1 at every point, so any single rule's sum is 1 (a closed furnace stays exact).
-/// The tiers, with the largest relative error of one pair's form factor against an order-8
-/// rule over 4,000 random pairs at the tier's nearest ratio (receivers of either shape, sources
-/// of 0.2-20 radii, any orientation): the base rule (3) at 2 radii 1.7e-3 (the near rule takes
-/// over below), order 2 from 8 radii 6.2e-4, the centroid from 64 radii 3.4e-4
-/// (FormFactor.ReceiverTiersAreAccurateFromTheirRatio).
 /// A source polygon prepared for many receivers: its front test and a sphere about the front
 /// test's centre (the vertex average) that holds it.
 struct PreparedSource {
@@ -61,6 +46,21 @@ struct PreparedSource {
   double radius = 0;
 };
 
+/// One receiver's form factors to many sources: formFactorPolygonPolygon(receiver, source,
+/// nearFieldOrder(receiver, source, order)), the same numbers, with the receiver's two rules,
+/// centroid, radius and normal prepared once.
+///
+/// For many sources at once (the closure correction, radiosity/Closure.cpp) the receiver can
+/// also take a lower rule for all of its sources that are not near, chosen from the nearest of
+/// them: a rule's error over a receiver of radius r, from a source at distance d, falls as a
+/// power of r/d, so far from every source fewer points do. One rule for all of a
+/// receiver's sources keeps their sum what it must be: in a closed scene the point form
+/// factors sum to 1 at every point, so any single rule's sum is 1 (a closed furnace stays exact).
+/// The tiers, with the largest relative error of one pair's form factor against an order-8
+/// rule over 4,000 random pairs at the tier's nearest ratio (receivers of either shape, sources
+/// of 0.2-20 radii, any orientation): the base rule (3) at 2 radii 1.7e-3 (the near rule takes
+/// over below), order 2 from 8 radii 6.2e-4, the centroid from 64 radii 3.4e-4
+/// (FormFactor.ReceiverTiersAreAccurateFromTheirRatio).
 class ReceiverFormFactors {
 public:
   enum class Tier : uint8_t { Base = 0, Mid = 1, Far = 2 };
