@@ -44,11 +44,7 @@ void RadiositySolver::computeClosure(bool keep) {
   struct Piece {
     int patch, link;
   };
-  if (keep) {
-    ownFF_.resize(size_t(ne));
-    ownTier_.resize(size_t(ne), kNoTier);
-    ownNearest_.resize(size_t(ne), HUGE_VAL);
-  }
+  if (keep) ownFF_.resize(size_t(ne));
   std::vector<PreparedSource> patchSource;
   patchSource.reserve(size_t(stats_.patches));
   for (int p = 0; p < stats_.patches; ++p) patchSource.emplace_back(el[size_t(p)].poly);
@@ -89,8 +85,8 @@ void RadiositySolver::computeClosure(bool keep) {
         return std::abs(area - pa) <= 1e-9 * pa;
       };
       static const std::vector<std::pair<int32_t, double>> none;
-      const bool hadCache = size_t(e) < ownFF_.size() && ownTier_[size_t(e)] != kNoTier;
-      const auto& kept = hadCache ? ownFF_[size_t(e)] : none;
+      const bool hadCache = size_t(e) < ownFF_.size() && ownFF_[size_t(e)].tier != kNoTier;
+      const auto& kept = hadCache ? ownFF_[size_t(e)].values : none;
       auto inKept = [&](int32_t key) {
         auto it = std::lower_bound(kept.begin(), kept.end(), std::make_pair(key, -1.0));
         return it != kept.end() && it->first == key ? &it->second : nullptr;
@@ -103,7 +99,7 @@ void RadiositySolver::computeClosure(bool keep) {
       auto sourceOf = [&](size_t k) {
         return sc.key[k] >= 0 ? patchSource[size_t(sc.key[k])] : PreparedSource(el[size_t(-1 - sc.key[k])].poly);
       };
-      double nearest = hadCache ? ownNearest_[size_t(e)] : HUGE_VAL;
+      double nearest = hadCache ? ownFF_[size_t(e)].nearest : HUGE_VAL;
       auto measure = [&](size_t k) {
         sc.ratio[k] = prepared().ratio(sourceOf(k));
         if (sc.ratio[k] >= ReceiverFormFactors::kNearRatio) nearest = std::min(nearest, sc.ratio[k]);
@@ -120,7 +116,7 @@ void RadiositySolver::computeClosure(bool keep) {
         i = j;
       }
       const auto tier = ReceiverFormFactors::tierFor(nearest);
-      const bool cached = hadCache && ownTier_[size_t(e)] == uint8_t(tier);
+      const bool cached = hadCache && ownFF_[size_t(e)].tier == uint8_t(tier);
       sc.added.clear();  // (another tier than the kept values': every value afresh)
       auto own = [&](size_t k) {
         if (cached)
@@ -164,12 +160,12 @@ void RadiositySolver::computeClosure(bool keep) {
         i = j;
       }
       if (keep && !sc.added.empty()) {
-        auto& store = ownFF_[size_t(e)];
-        if (!cached) store.clear();  // another tier's
-        store.insert(store.end(), sc.added.begin(), sc.added.end());
-        std::sort(store.begin(), store.end());
-        ownTier_[size_t(e)] = uint8_t(tier);
-        ownNearest_[size_t(e)] = nearest;
+        OwnFormFactors& store = ownFF_[size_t(e)];
+        if (!cached) store.values.clear();  // another tier's
+        store.values.insert(store.values.end(), sc.added.begin(), sc.added.end());
+        std::sort(store.values.begin(), store.values.end());
+        store.tier = uint8_t(tier);
+        store.nearest = nearest;
       }
       if (hier > 0 && ownSum > 0) raw[size_t(e)] = hier / ownSum;
       for (int g = 0; g < 2; ++g)

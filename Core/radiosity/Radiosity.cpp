@@ -604,9 +604,7 @@ void RadiositySolver::solveSystem(double tol, bool last) {
   if (!last && steerClosure_ && closurePieces() > opt_.steerClosurePieces) {
     // Past this much work the steering solves go without the correction (the oracle needs no
     // more) and the last one evaluates it afresh, once per pair, keeping nothing.
-    std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
-    std::vector<uint8_t>().swap(ownTier_);
-    std::vector<double>().swap(ownNearest_);
+    std::vector<OwnFormFactors>().swap(ownFF_);
     steerClosure_ = false;
   }
   if (last || steerClosure_) {
@@ -701,9 +699,7 @@ void RadiositySolver::solve() {
     solveSystem(opt_.tolerance, true);
     stats_.timeSolve += since(t);
     sol_.buildIndex();
-    std::vector<std::vector<std::pair<int32_t, double>>>().swap(ownFF_);
-    std::vector<uint8_t>().swap(ownTier_);
-    std::vector<double>().swap(ownNearest_);
+    std::vector<OwnFormFactors>().swap(ownFF_);
     stats_.timeTotal = since(t0);
   });
   report(1.0, "done");

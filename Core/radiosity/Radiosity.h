@@ -191,12 +191,15 @@ private:
   /// and a leaf keeps its sources' patches through later solves, so each pair is evaluated once
   /// per solve() rather than once per solveSystem(). Freed when solve() ends, or when the
   /// steering solves stop applying the correction (steerClosure_ cleared).
-  std::vector<std::vector<std::pair<int32_t, double>>> ownFF_;
-  /// Per element, the ReceiverFormFactors tier its ownFF_ were evaluated with (kNoTier: none),
-  /// and the nearest source ratio that tier was chosen from.
-  std::vector<uint8_t> ownTier_;
-  std::vector<double> ownNearest_;
+  /// With them, the ReceiverFormFactors tier they were evaluated with (kNoTier: none yet) and the
+  /// nearest source ratio that tier was chosen from.
   static constexpr uint8_t kNoTier = 255;
+  struct OwnFormFactors {
+    std::vector<std::pair<int32_t, double>> values;
+    uint8_t tier = kNoTier;
+    double nearest = HUGE_VAL;
+  };
+  std::vector<OwnFormFactors> ownFF_;
   bool steerClosure_ = true;
   /// Per patch (clustered solves): facing shadow-ray pairs with an end on it, and those unblocked.
   mutable std::vector<std::atomic<uint64_t>> exposurePairs_, exposureSeen_;
