@@ -2,11 +2,14 @@
 // accuracy-cost study, scripts/study.sh, calls it and puts its numbers in its report; accuracy
 // itself is measured there, against Mitsuba 3, never against our own estimators).
 //  1. Ray rate: shadow rays per second achieved inside the gather, against a raw Embree
-//     rtcOccluded1 loop over the same scene (random point pairs on its patches), 1 and 2 threads.
+//     rtcOccluded1 loop over the same scene (random point pairs on its patches), 1 and 2 threads;
+//     and the default estimator's rate of all its rays against the raw rates of both kinds of
+//     query (occlusion, closest hit).
 //  2. Cost per call, on one thread, of each unit a gather sample is made of: choosing a link
 //     from an alias table, the samplers of methods A, B (spherical triangle and rectangle) and
 //     C, Lambert's formula (method D), and one raw rtcOccluded1.
-//  3. Thread scaling of the gather.
+//  3. Thread scaling of the gather: links B, and the default estimator end to end at 128^2,
+//     256^2 and 512^2.
 // Usage: radgather-study [SCENE] [--quick] [--json FILE]
 #include "Error.h"
 #include "gather/Gather.h"
@@ -22,6 +25,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <algorithm>
 #include <chrono>
 #include <cfloat>
 #include <cstdio>
@@ -84,9 +88,52 @@ double rawOcclusionRate(const RadiositySolver& s, int threads, size_t nrays) {
   return double(nrays) / t;
 }
 
+// Raw Embree closest-hit queries (rtcIntersect1) from random points on the patches in cosine
+// directions: the kind of ray the camera and nee's hemisphere sample cast. Rays per second.
+double rawIntersectRate(const RadiositySolver& s, int threads, size_t nrays) {
+  const auto& el = s.elements();
+  const RayScene& rs = s.rayScene();
+  const int P = s.stats().patches;
+  Rng rng(2, 2);
+  std::vector<float> org(3 * nrays), dir(3 * nrays);
+  for (size_t i = 0; i < nrays; ++i) {
+    const Element& a = el[rng.next() % P];
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const Vec3 x = a.poly.sampleUniform(u1, u2) + rs.offset() * a.normal - rs.centre();
+    Vec3 t, b;
+    makeFrame(a.normal, t, b);
+    const Vec3 l = sampleCosineHemisphere(rng.uniform(), rng.uniform());
+    const Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * a.normal);
+    for (int c = 0; c < 3; ++c) { org[3 * i + c] = float(x[c]); dir[3 * i + c] = float(d[c]); }
+  }
+  RTCScene scene = static_cast<RTCScene>(rs.embreeScene());
+  std::atomic<size_t> hits{0};
+  tbb::task_arena arena(threads);
+  auto t0 = Clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nrays, 4096), [&](const tbb::blocked_range<size_t>& r) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      size_t h = 0;
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        RTCRayHit rh;
+        rh.ray.org_x = org[3 * i]; rh.ray.org_y = org[3 * i + 1]; rh.ray.org_z = org[3 * i + 2];
+        rh.ray.dir_x = dir[3 * i]; rh.ray.dir_y = dir[3 * i + 1]; rh.ray.dir_z = dir[3 * i + 2];
+        rh.ray.tnear = 0; rh.ray.tfar = FLT_MAX; rh.ray.mask = ~0u; rh.ray.time = 0; rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &ctx, &rh);
+        h += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      }
+      hits += h;
+    });
+  });
+  return double(nrays) / since(t0);
+}
+
 struct Run {
   Image img;
   GatherStats st;
+  double wall = 0;  // the Gatherer's construction (tables, guides: serial set-up) and its render
 };
 
 Run render(const RadiositySolver& s, const Scene& sc, const std::string& e, Method m, ColourMode c, int spp, int size,
@@ -101,9 +148,11 @@ Run render(const RadiositySolver& s, const Scene& sc, const std::string& e, Meth
   o.threads = threads;
   o.seed = seed;
   o.camera = *sc.camera;
+  const auto t0 = Clock::now();
   Gatherer g(s, o);
   Run r;
   r.img = g.render();
+  r.wall = since(t0);
   r.st = g.stats();
   return r;
 }
@@ -226,13 +275,38 @@ int main(int argc, char** argv) {
       }
     }
 
+    // 1b. The default estimator as a user runs it (registry default, default options, K = 1),
+    // every ray it casts (camera, shadow, hemisphere, guide) against the raw rates of the two
+    // kinds of query: occlusion (shadow rays) and closest hit (camera and hemisphere rays,
+    // dearer). Its equivalent raw rate weighs each kind by its share of the rays.
+    const GatherOptions defaults;
+    const int defSize = quick ? 64 : 256, defSpp = quick ? 4 : 32;
+    std::printf("\n1b. The default estimator (%s, defaults), %dx%d, %d spp: all its rays vs raw Embree\n",
+                defaults.estimator.c_str(), defSize, defSize, defSpp);
+    std::printf("%8s %14s %14s %14s %8s\n", "threads", "all Mray/s", "raw occl.", "raw hit", "ratio");
+    for (int th : {1, 2}) {
+      const double rawO = J["raw_mrays_per_s"][std::to_string(th)].get<double>();
+      const double rawH = rawIntersectRate(s, th, quick ? (1 << 16) : (1 << 20)) * 1e-6;
+      Run r = render(s, sc, defaults.estimator, defaults.method, defaults.colour, defSpp, defSize, th, 1);
+      const double shadow = double(r.st.shadowRays), hit = double(r.st.cameraRays + r.st.hemisphereRays + r.st.guideRays);
+      const double rate = (shadow + hit) / r.st.timeRender * 1e-6;
+      // The time raw Embree would take for the same rays, as a rate.
+      const double raw = (shadow + hit) / (shadow / rawO + hit / rawH);
+      std::printf("%8d %14.2f %14.2f %14.2f %7.0f%%\n", th, rate, rawO, rawH, 100 * rate / raw);
+      J["default_estimator"]["ray_rate"][std::to_string(th)] = {
+          {"all_mrays_per_s", rate}, {"raw_occluded_mrays_per_s", rawO}, {"raw_intersect_mrays_per_s", rawH},
+          {"raw_equivalent_mrays_per_s", raw}, {"ratio_to_raw", rate / raw}, {"shadow_share", shadow / (shadow + hit)}};
+    }
+
     // 2. Cost per call of the units of a gather sample.
     std::printf("\n2. Cost per call, 1 thread (ns)\n");
     const size_t calls = quick ? (1 << 16) : (1 << 20);
     J["per_sample_ns"] = perCallCosts(s, calls);
     for (auto& [k, v] : J["per_sample_ns"].items()) std::printf("   %-52s %8.1f\n", k.c_str(), v.get<double>());
 
-    // 3. Threads.
+    // 3. Threads: links B as before, and the default estimator at three image sizes, end to end
+    // (the Gatherer's set-up and its render). Each size alternates 1 and 2 threads `reps` times;
+    // the speed-up is the median of the pairs' ratios (the machine's speed drifts between runs).
     std::printf("\n3. Thread scaling (links B, 128x128, %d spp)\n", quick ? 4 : 16);
     double t1 = 0;
     for (int th : {1, 2}) {
@@ -240,6 +314,30 @@ int main(int argc, char** argv) {
       if (th == 1) t1 = r.st.timeRender;
       std::printf("   %d thread(s): %.3f s, speed-up %.2f\n", th, r.st.timeRender, t1 / r.st.timeRender);
       J["threads"][std::to_string(th)] = {{"time_s", r.st.timeRender}, {"speedup", t1 / r.st.timeRender}};
+    }
+    const int reps = quick ? 1 : 3;
+    std::printf("\n3b. Thread scaling of the default estimator (%s), end to end, median of %d pairs\n",
+                defaults.estimator.c_str(), reps);
+    std::printf("%10s %6s %12s %12s %9s\n", "size", "spp", "1 thread s", "2 threads s", "speed-up");
+    for (int size : {128, 256, 512}) {
+      if (quick && size > 128) break;
+      // About the same work per pixel block: 16 spp at 128^2 and 256^2, 8 at 512^2.
+      const int spp = quick ? 2 : (size >= 512 ? 8 : 16);
+      std::vector<double> ratio, w1, w2;
+      for (int k = 0; k < reps; ++k) {
+        const double a = render(s, sc, defaults.estimator, defaults.method, defaults.colour, spp, size, 1, 1).wall;
+        const double b = render(s, sc, defaults.estimator, defaults.method, defaults.colour, spp, size, 2, 1).wall;
+        w1.push_back(a);
+        w2.push_back(b);
+        ratio.push_back(a / b);
+      }
+      auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      std::printf("%6dx%-4d %6d %12.3f %12.3f %9.2f\n", size, size, spp, median(w1), median(w2), median(ratio));
+      J["default_estimator"]["threads"][std::to_string(size)] = {
+          {"spp", spp}, {"time_1_s", median(w1)}, {"time_2_s", median(w2)}, {"speedup", median(ratio)}};
     }
     if (!jsonPath.empty()) std::ofstream(jsonPath) << J.dump(2) << "\n";
   } catch (const Error& e) {

@@ -4,13 +4,16 @@
 #include "radiosity/Radiosity.h"
 #include "geometry/RayScene.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 #include <algorithm>
 #include <sstream>
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 namespace rg {
 namespace {
@@ -209,13 +212,27 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   };
 
   const int total = tilesX * tilesY;
-  // Rows of tiles in parallel; progress is reported between rows from the calling thread.
-  for (int row = 0; row < tilesY; ++row) {
-    arena.execute([&] {
-      tbb::parallel_for(row * tilesX, (row + 1) * tilesX, [&](int t) { renderTile(t); });
-    });
-    if (opt.progress && !opt.progress(double((row + 1) * tilesX) / total)) throw Error("gather: aborted", ErrorKind::Aborted);
-  }
+  // All tiles in one parallel loop, one tile a task, so that no thread waits at a row's end for
+  // the other's last tile (with rows of tiles and a barrier between them, 1 -> 2 threads gained
+  // 1.6-1.9x on the Cornell box at 256^2). Progress is reported by the calling thread (a VTK
+  // filter's observers expect it there) after each tile it renders; an abort skips the tiles
+  // not yet started.
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> done{0};
+  std::atomic<bool> aborted{false};
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, total, 1), [&](const tbb::blocked_range<int>& r) {
+      for (int t = r.begin(); t < r.end(); ++t) {
+        if (aborted.load(std::memory_order_relaxed)) return;
+        renderTile(t);
+        const int d = done.fetch_add(1) + 1;
+        if (opt.progress && std::this_thread::get_id() == caller && !opt.progress(double(d) / total))
+          aborted.store(true);
+      }
+    }, tbb::simple_partitioner());
+  });
+  if (aborted.load()) throw Error("gather: aborted", ErrorKind::Aborted);
+  if (opt.progress && !opt.progress(1.0)) throw Error("gather: aborted", ErrorKind::Aborted);
 
   st.timeRender = std::chrono::duration<double>(Clock::now() - t0).count();
   st.cameraRays = nCam;

@@ -70,23 +70,26 @@ void RadiositySolution::patchParams(int p, const Vec3& y, double& a, double& b) 
 // them, so each level is O(1) with no geometry.
 int RadiositySolution::locateLeaf(int e, const Vec3& y) const {
   const auto& el = elements_;
-  if (el[e].isLeaf()) return e;
+  if (el[size_t(e)].isLeaf()) return e;
+  // The compact child index when it is current (buildIndex; the solver adds elements between).
+  const int32_t* child = firstChild_.size() == el.size() ? firstChild_.data() : nullptr;
+  auto firstChild = [&](int i) { return child ? child[i] : el[size_t(i)].firstChild; };
   // Descend from the patch (y inside e is inside its patch, and the patch's parameters of y
   // map exactly down the tree), so only patches need a precomputed frame.
-  e = el[e].patch;
+  e = el[size_t(e)].patch;
   double a, b;
   patchParams(e, y, a, b);
-  if (el[e].poly.n == 4) {
+  if (!frames_[size_t(e)].tri) {
     a = std::clamp(a, 0.0, 1.0);
     b = std::clamp(b, 0.0, 1.0);
-    while (!el[e].isLeaf()) {
+    for (int c = firstChild(e); c >= 0; c = firstChild(e)) {
       const int i = a >= 0.5, j = b >= 0.5;
-      e = el[e].firstChild + 2 * j + i;
+      e = c + 2 * j + i;
       a = 2 * a - i;
       b = 2 * b - j;
     }
   } else {
-    while (!el[e].isLeaf()) {
+    for (int c = firstChild(e); c >= 0; c = firstChild(e)) {
       const double b0 = 1 - a - b;
       int k;
       double na, nb;
@@ -94,7 +97,7 @@ int RadiositySolution::locateLeaf(int e, const Vec3& y) const {
       else if (a >= 0.5) { k = 1; na = 2 * a - 1; nb = 2 * b; }
       else if (b >= 0.5) { k = 2; na = 2 * a; nb = 2 * b - 1; }
       else { k = 3; na = 2 * (a + b) - 1; nb = 1 - 2 * a; }
-      e = el[e].firstChild + k;
+      e = c + k;
       a = na;
       b = nb;
     }
@@ -417,6 +420,8 @@ void RadiositySolution::buildIndex() {
   auto key = [ne](int32_t r) { return r >= 0 ? r : ne + clusterOfRef(r); };
   std::stable_sort(links_.begin(), links_.end(),
                    [&](const Link& a, const Link& b) { return key(a.receiver) < key(b.receiver); });
+  firstChild_.resize(elements_.size());
+  for (size_t i = 0; i < elements_.size(); ++i) firstChild_[i] = elements_[i].firstChild;
   linkOffset_.assign(elements_.size() + size_t(clusters_.size()) + 1, 0);
   clusterLinks_ = clusterReceiverLinks_ = 0;
   for (const Link& l : links_) {

@@ -188,6 +188,10 @@ private:
   std::vector<Link> links_;
   std::vector<int> linkOffset_;
   std::vector<PatchFrame> frames_;
+  /// Per element, its first child (-1: a leaf), copied from the elements by buildIndex, so that
+  /// locateLeaf's descent reads 4 bytes a level rather than an Element's cache lines (it was a
+  /// quarter of nee's render time on the Cornell box).
+  std::vector<int32_t> firstChild_;
   ClusterTree clusters_;
   /// Per cluster: sum of A L max(n_a, 0) for the axes x+, y+, z+, x-, y-, z-, and (7th) of A L.
   std::vector<std::array<RGB, 7>> clusterL_;
