@@ -21,7 +21,9 @@ GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight, bo
     : s_(s), occludedWeight_(occludedWeight), indirect_(indirect), controlTerms_(controlTerms) {
   const auto& el = s_.elements();
   sampling_.resize(el.size());
+  indirectL_.resize(el.size());
   for (size_t i = 0; i < el.size(); ++i) {
+    indirectL_[i] = el[i].L - el[i].Le;
     const Polygon& p = el[i].poly;
     if (p.n == 4) {
       double a1 = triArea(p.v[0], p.v[1], p.v[2]), a2 = triArea(p.v[0], p.v[2], p.v[3]);
@@ -323,8 +325,8 @@ bool GatherKernel::castCosine(const GatherPoint& p, double u1, double u2, Sample
 RGB GatherKernel::cosineGather(const GatherPoint& p, SampleContext& c, bool minusEmission) const {
   CosineHit h;
   if (!castCosine(p, c.u[0], c.u[1], c, h)) return RGB(0.0);
-  const Element& q = s_.elements()[locateLeaf(h.prim, h.y)];
-  RGB L = minusEmission ? q.L - q.Le : q.L;
+  const int leaf = locateLeaf(h.prim, h.y);
+  const RGB L = minusEmission ? indirectL_[size_t(leaf)] : s_.elements()[size_t(leaf)].L;
   return L * kPi;  // pdf cos/pi: the estimate of integral L cos dw is pi L
 }
 
@@ -335,7 +337,7 @@ bool GatherKernel::traceCosine(const GatherPoint& p, double u1, double u2, Sampl
   const Element& hp = el[h.prim];
   hit.x = h.y - glm::dot(h.y - hp.poly.v[0], hp.normal) * hp.normal;  // onto the plane
   hit.leaf = locateLeaf(h.prim, hit.x);
-  hit.n = el[hit.leaf].normal;
+  hit.n = hp.normal;  // (an element's normal is its patch's)
   return true;
 }
 

@@ -167,6 +167,9 @@ public:
   int areaLeaf(int source, double& u0) const;
   /// Area of triangle (v0 v1 v2) over the element's area (quads), for uniform area sampling.
   double firstTriangle(int e) const { return sampling_[e].firstTriangle; }
+  /// L - Le of element e, from a compact copy (24 bytes an element, not an Element's 248: a
+  /// hemisphere sample reads it at a random leaf).
+  const RGB& indirectRadiance(int e) const { return indirectL_[size_t(e)]; }
 
   /// Sum over source's leaf descendants k of L_k * projectedSolidAngle(x -> k): the exact value
   /// of integral_{A_source} L~ G dA_y / 1 when the source is fully visible from x.
@@ -250,6 +253,7 @@ private:
     double firstTriangle = 0.5;              ///< quads: area(v0 v1 v2) / area
   };
   std::vector<ElementSampling> sampling_;
+  std::vector<RGB> indirectL_;  ///< per element, L - Le
   std::vector<double> clusterCum_;  ///< prefix sums of A_j w_j over the cluster tree's patch order
   std::vector<double> clusterCumAll_;  ///< the same of A_j L_j (emission included)
 };

@@ -48,10 +48,12 @@ public:
     const bool hit = k_.traceCosine(p, u0, u1, c, q);
     if (tb) cv = cv - k_.controlValue(*tb, hit ? q.leaf : -1) * (kPi * inv);
     if (!hit) return direct + cv;
-    const Element& e = k_.elements()[q.leaf];
-    if (bounces_ > 1) return direct + cv + further(q, e.rho * inv, 2, 0, c);
-    if (near(p, q, e)) return direct + cv + further(q, e.rho * inv, 2, 1, c);
-    return direct + cv + (e.L - e.Le) * (kPi * inv);
+    if (bounces_ > 1 || near2_ > 0) {
+      const Element& e = k_.elements()[q.leaf];
+      if (bounces_ > 1) return direct + cv + further(q, e.rho * inv, 2, 0, c);
+      if (near(p, q, e)) return direct + cv + further(q, e.rho * inv, 2, 1, c);
+    }
+    return direct + cv + k_.indirectRadiance(q.leaf) * (kPi * inv);
   }
 
 private:

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace rg {
@@ -80,13 +81,18 @@ int RadiositySolution::locateLeaf(int e, const Vec3& y) const {
   double a, b;
   patchParams(e, y, a, b);
   if (!frames_[size_t(e)].tri) {
-    a = std::clamp(a, 0.0, 1.0);
-    b = std::clamp(b, 0.0, 1.0);
-    for (int c = firstChild(e); c >= 0; c = firstChild(e)) {
-      const int i = a >= 0.5, j = b >= 0.5;
+    // Level k's quarter is bit k of the binary expansions of a and b, read from 62-bit fixed
+    // point: a * 2^62 is exact and its floor keeps the expansion's first 62 bits (a = 1, all
+    // ones, saturates to 2^62 - 1), so this is the halving a >= 1/2, a <- 2a - i exactly, with
+    // no chain of floating-point operations from level to level.
+    constexpr double kScale = 0x1p62;
+    constexpr uint64_t kMax = (uint64_t(1) << 62) - 1;
+    const uint64_t A = std::min(uint64_t(std::clamp(a, 0.0, 1.0) * kScale), kMax);
+    const uint64_t B = std::min(uint64_t(std::clamp(b, 0.0, 1.0) * kScale), kMax);
+    int shift = 61;  // (62 levels: far below any element double-precision geometry can make)
+    for (int c = firstChild(e); c >= 0 && shift >= 0; c = firstChild(e), --shift) {
+      const int i = int((A >> shift) & 1u), j = int((B >> shift) & 1u);
       e = c + 2 * j + i;
-      a = 2 * a - i;
-      b = 2 * b - j;
     }
   } else {
     for (int c = firstChild(e); c >= 0; c = firstChild(e)) {

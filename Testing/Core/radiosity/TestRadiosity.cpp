@@ -410,3 +410,64 @@ TEST(RadiosityStability, HighReflectanceFurnaceConverges) {
     EXPECT_LT(worstAnalytic, 2 * rho * maxClosureError / (1 - rho) + 10 * o.tolerance) << rho;
   }
 }
+
+// The gather finds the leaf under every camera and hemisphere hit with locateLeaf, which reads
+// the patch's parameters of the point and descends the quadtree without geometry. Every leaf of
+// a refined scene with triangles, parallelograms and skewed quads must be found again from
+// points inside it, from its patch and from each ancestor (a swapped quarter or a wrong
+// triangle order fails here, and so does a descent that stops early).
+TEST(Radiosity, LocateLeafFindsTheLeafHoldingAPoint) {
+  Scene s;
+  const int white = addMaterial(s, RGB(0.7), RGB(0.0));
+  const int lamp = addMaterial(s, RGB(0.0), RGB(20.0));
+  const Vec3 inside(0.5, 0.5, 0.5);
+  // A closed box whose floor is a skewed (non-parallelogram) quad and whose back wall is two
+  // triangles, with a lamp under the ceiling.
+  addQuad(s, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1.1, 0, 1.05), Vec3(-0.05, 0, 0.9), white, &inside);
+  addQuad(s, Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(0, 1, 1), white, &inside);
+  addQuad(s, Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-0.05, 1, 1), Vec3(-0.05, 0, 0.9), white, &inside);
+  addQuad(s, Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(1.1, 0, 1.05), white, &inside);
+  addQuad(s, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), white, &inside);
+  {
+    const int base = static_cast<int>(s.vertices.size());
+    s.vertices.insert(s.vertices.end(), {Vec3(-0.05, 0, 0.9), Vec3(1.1, 0, 1.05), Vec3(1, 1, 1), Vec3(0, 1, 1)});
+    Vec3 a = s.vertices[size_t(base)], b = s.vertices[size_t(base) + 1], c = s.vertices[size_t(base) + 2];
+    const bool flip = glm::dot(glm::cross(b - a, c - a), inside - a) < 0;
+    s.faces.push_back({flip ? std::vector<int>{base, base + 2, base + 1} : std::vector<int>{base, base + 1, base + 2}, white, 0});
+    a = s.vertices[size_t(base)]; b = s.vertices[size_t(base) + 2]; c = s.vertices[size_t(base) + 3];
+    const bool flip2 = glm::dot(glm::cross(b - a, c - a), inside - a) < 0;
+    s.faces.push_back({flip2 ? std::vector<int>{base, base + 3, base + 2} : std::vector<int>{base, base + 2, base + 3}, white, 0});
+  }
+  addQuad(s, Vec3(0.4, 0.99, 0.4), Vec3(0.6, 0.99, 0.4), Vec3(0.6, 0.99, 0.6), Vec3(0.4, 0.99, 0.6), lamp, &inside);
+  MeshOptions mo;
+  mo.contactGap = 0;
+  PatchMesh mesh = meshScene(s, mo);
+  RadiosityOptions o = fastOptions();
+  o.eps = 2e-5;
+  RadiositySolver solver(mesh, o);
+  solver.solve();
+  const RadiositySolution& sol = solver.solution();
+  const auto& el = sol.elements();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int checked = 0, triangles = 0, deepest = 0;
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf() || el[i].level == 0) continue;
+    const Polygon& q = el[i].poly;
+    const Vec3 centre = q.centroid();
+    for (int k = 0; k < 4; ++k) {
+      // Well inside the leaf: a uniform point pulled halfway to the centroid.
+      const Vec3 y = 0.5 * (q.sampleUniform(U(rng), U(rng)) + centre);
+      for (int a = int(i); a >= 0; a = el[size_t(a)].parent)
+        ASSERT_EQ(sol.locateLeaf(a, y), int(i)) << "leaf " << i << " (level " << el[i].level << ", "
+                                                << q.n << " vertices) from element " << a;
+    }
+    ++checked;
+    triangles += q.n == 3;
+    deepest = std::max(deepest, el[i].level);
+  }
+  // The scene must have exercised both descents, deep enough to matter.
+  EXPECT_GT(triangles, 50);
+  EXPECT_GT(checked - triangles, 200);
+  EXPECT_GE(deepest, 4);
+}
