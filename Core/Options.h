@@ -65,6 +65,13 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
                       "clustered: a partly visible cluster link refines at this times its bound (1: as any link)", 1,
                       1e6},
            o.partialRefine);
+  using ClusterOracle = RadiosityOptions::ClusterOracle;
+  v.choice(OptionInfo{"cluster-oracle", "ClusterOracle",
+                      "clustered: a partly visible cluster link's bound is raised by its source's radiance deviation "
+                      "(deviation) or by its brightest patch (max)"},
+           o.clusterOracle,
+           std::vector<std::pair<std::string, ClusterOracle>>{{"deviation", ClusterOracle::Deviation},
+                                                              {"max", ClusterOracle::Max}});
   using Closure = RadiosityOptions::Closure;
   v.choice(OptionInfo{"closure", "Closure",
                       "closure correction: each leaf's gather scaled by its own closure over the hierarchy's (on) or not (off)"},

@@ -121,6 +121,8 @@ std::string statsJson(const SolveReport& r) {
                                        ? "on"
                                        : (o.clustering == RadiosityOptions::Clustering::Off ? "off" : "auto")},
                     {"closure", o.closure == RadiosityOptions::Closure::On ? "on" : "off"},
+                    {"partial_refine", o.partialRefine},
+                    {"cluster_oracle", o.clusterOracle == RadiosityOptions::ClusterOracle::Max ? "max" : "deviation"},
                     {"min_area_rel", o.minAreaRel},
                     {"vis_rays", o.visRays},  {"quad_order", o.quadOrder},
                     {"tolerance", o.tolerance}, {"max_iterations", o.maxIterations},

@@ -440,10 +440,25 @@ void RadiositySolver::subdivide(int e) {
 // area.
 void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending,
                                         bool& changed) {
-  const double Ls = l.fromCluster() ? sol_.clusterMaxRadiance(clusterOfRef(l.source)) : sol_.elements_[size_t(l.source)].L.maxc();
   const double Ar = sol_.endpointArea(l.receiver), As = sol_.endpointArea(l.source);
-  const double oracle =
-      kPi * Ls * std::max(l.F, double(l.Fspread)) * Ar * (l.vis < 1 ? opt_.partialRefine : 1.0);
+  const double f = kPi * std::max(l.F, double(l.Fspread)) * Ar;
+  double oracle;
+  if (opt_.clusterOracle == RadiosityOptions::ClusterOracle::Max) {
+    const double Ls = l.fromCluster() ? sol_.clusterMaxRadiance(clusterOfRef(l.source)) : sol_.elements_[size_t(l.source)].L.maxc();
+    oracle = f * Ls * (l.vis < 1 ? opt_.partialRefine : 1.0);
+  } else {
+    // The bound on the transport (the source's brightest patch, as for any link), and, when the
+    // link is partly visible, partialRefine - 1 times what visibility can make of it: the
+    // deviation of a source cluster's radiance from its mean (a mean weighted by exposure to the
+    // whole scene, not to this receiver, is off by at most that), and all of the light for a
+    // receiver cluster (spread over its patches by orientation, hidden ones too).
+    const int c = l.fromCluster() ? clusterOfRef(l.source) : -1;
+    const double Lmax = c >= 0 ? sol_.clusterMaxRadiance(c) : sol_.elements_[size_t(l.source)].L.maxc();
+    const double Lmean = c >= 0 ? sol_.clusterMeanRadiance(c) : Lmax;
+    const double dev = c >= 0 ? sol_.clusterRadianceDeviation(c) : 0.0;
+    oracle = f * Lmax;
+    if (l.vis < 1) oracle += f * (opt_.partialRefine - 1) * (dev + (l.toCluster() ? Lmean : 0.0));
+  }
   if (!(oracle > threshold_)) { keep.push_back(l); return; }
   const bool rOk = l.toCluster() || Ar * 0.25 >= minArea_, sOk = l.fromCluster() || As * 0.25 >= minArea_;
   if (!rOk && !sOk) { keep.push_back(l); return; }
@@ -466,6 +481,7 @@ void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, 
 
 void RadiositySolver::refinePass(bool& changed) {
   changed = false;
+  if (sol_.clustered()) sol_.updateClusterDeviation();
   std::vector<Link> keep;
   keep.reserve(sol_.links_.size());
   std::vector<Link> work = std::move(sol_.links_);
@@ -699,6 +715,7 @@ void RadiositySolver::solve() {
     solveSystem(opt_.tolerance, true);
     stats_.timeSolve += since(t);
     sol_.buildIndex();
+    if (sol_.clustered()) sol_.updateClusterDeviation();  // current for the solution's users
     std::vector<OwnFormFactors>().swap(ownFF_);
     stats_.timeTotal = since(t0);
   });

@@ -54,6 +54,12 @@ struct RadiosityOptions {
   /// -0.31% at 16 (84 k, 94 k, 124 k links); RenderPark's office3 at its mapped eps: 119 s,
   /// 135 s, 204 s on 2 threads.
   double partialRefine = 16;
+  /// The cluster links' oracle. Max: pi * max(F, Fspread) * A_r * L_max(source), times
+  /// partialRefine when partly visible. Deviation: that bound once, plus, when partly visible,
+  /// (partialRefine - 1) times the same factor of the source cluster's radiance deviation (and
+  /// of its mean for a receiver cluster): a uniform cluster's mean is right whichever of its
+  /// patches the receiver sees.
+  enum class ClusterOracle { Max, Deviation } clusterOracle = ClusterOracle::Deviation;
   /// Closure correction. A leaf gathers over its own links and its ancestors'; an ancestor's link
   /// carries the form factor averaged over the ancestor, so the leaf's hierarchical closure (the
   /// sum of the unoccluded form factors it gathers with) is not the leaf's own, and a closed

@@ -313,6 +313,30 @@ void RadiositySolution::pullClusters() {
   }
 }
 
+void RadiositySolution::updateClusterDeviation() {
+  const int nc = clusters_.size();
+  clusterLmean_.assign(size_t(nc), 0.0);
+  clusterLdev_.assign(size_t(nc), 0.0);
+  const auto& order = clusters_.order();
+  tbb::parallel_for(0, nc, [&](int c) {
+    const ClusterNode& nd = clusters_.node(c);
+    const double A = clusterA_[size_t(c)][6];
+    if (!(A > 0)) return;
+    const RGB mean = clusterL_[size_t(c)][6] * (1.0 / A);
+    double dev = 0;
+    for (int i = nd.first; i < nd.first + nd.count; ++i) {
+      const int p = order[size_t(i)];
+      const Element& e = elements_[size_t(p)];
+      const double aw = e.area * (exposure_.empty() ? 1.0 : exposure_[size_t(p)]);
+      double d = 0;
+      for (int ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(e.L[ch] - mean[ch]));
+      dev += aw * d;
+    }
+    clusterLmean_[size_t(c)] = mean.maxc();
+    clusterLdev_[size_t(c)] = dev / A;
+  });
+}
+
 RGB RadiositySolution::clusterRadiance(int c, const Vec3& x) const {
   const ClusterNode& nd = clusters_.node(c);
   const std::array<RGB, 7>& s = clusterL_[size_t(c)];
@@ -503,6 +527,7 @@ RadiositySolution RadiositySolution::restore(const PatchMesh& mesh, std::vector<
     s.updateExposure();
   }
   s.pullClusters();
+  if (!s.clusters_.empty()) s.updateClusterDeviation();
   s.rays_ = makeRayScene(mesh);
   return s;
 }

@@ -134,6 +134,12 @@ public:
   RGB clusterRadianceSeenByCluster(int c, int r) const;
   /// The largest channel of any patch radiance in cluster c (the refinement oracle's bound).
   double clusterMaxRadiance(int c) const { return clusterLmax_[size_t(c)]; }
+  /// Cluster c's mean radiance (its patches by A * exposure, all orientations; max channel) and
+  /// the mean absolute deviation of its patches' radiance from it, by the same weights (max
+  /// channel): how far a wrongly weighted mean of the cluster can be off. As of the start of the
+  /// last refinement pass while solving; of the final radiance after solve() and restore().
+  double clusterMeanRadiance(int c) const { return clusterLmean_[size_t(c)]; }
+  double clusterRadianceDeviation(int c) const { return clusterLdev_[size_t(c)]; }
   /// A point to draw a link endpoint at (an element's centroid, a cluster's box centre).
   Vec3 sourceCentroid(int32_t s) const;
   /// A link endpoint's projected area toward the unit vector u: A max(0, n . u) for an element,
@@ -166,6 +172,8 @@ private:
   template <class ReceiverFactor> RGB radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv) const;
   void buildFrames();  ///< the patches' 2D frames for locateLeaf (the patches must exist)
   void pullClusters();  ///< clusterL_ from the patches' L, bottom-up
+  /// clusterLmean_ and clusterLdev_ from the patches' L (after pullClusters; O(n log n)).
+  void updateClusterDeviation();
   /// Each patch's exposure: sum of A F vis over sum of A F over the links its elements receive
   /// (by reciprocity, how much of it the rest of the scene sees; 0 for a ceiling tile hidden
   /// behind a lamp). Cluster radiances average patches with the weights A * exposure, so that
@@ -198,6 +206,7 @@ private:
   /// Per cluster: the same sums of A * exposure (the weights of clusterRadiance).
   std::vector<std::array<double, 7>> clusterA_;
   std::vector<double> clusterLmax_;
+  std::vector<double> clusterLmean_, clusterLdev_;
   /// radianceSeen's geometry, prepared by pullClusters: per cluster its nodes kSeenDepth levels
   /// down (CSR, in the order of the walk), each node's box centre, and each patch's centroid.
   std::vector<int> seenOffset_, seenNodes_;

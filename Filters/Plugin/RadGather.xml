@@ -154,6 +154,17 @@
         <Documentation>Clustered solves: a partly visible cluster link is refined at this times
         its error bound (1: as any link). Higher is more accurate and slower.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ClusterOracle" label="Partly Visible Cluster Bound" command="SetClusterOracle"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Deviation (of the source cluster's radiance)"/>
+          <Entry value="1" text="Max (the source's brightest patch)"/>
+        </EnumerationDomain>
+        <Documentation>Clustered solves: what the partly visible refinement factor multiplies.
+        Deviation: how far the source cluster's patches' radiance strays from its mean (a uniform
+        cluster's mean is right whichever patches the receiver sees). Max: its brightest patch,
+        as for the link's own bound (more links).</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="MinArea" label="Minimum Element Area" command="SetMinArea"
                             number_of_elements="1" default_values="0.00001">
         <DoubleRangeDomain name="range" min="0" max="0.01"/>

@@ -102,6 +102,16 @@ public:
   /// default 16; see rg::RadiosityOptions::partialRefine).
   vtkSetClampMacro(PartialRefine, double, 1.0, 1e6);
   vtkGetMacro(PartialRefine, double);
+  /// Clustered solves: what raises a partly visible cluster link's bound (see
+  /// rg::RadiosityOptions::clusterOracle): CLUSTER_ORACLE_DEVIATION (default), the source
+  /// cluster's radiance deviation, or CLUSTER_ORACLE_MAX, its brightest patch.
+  enum ClusterOracleType
+  {
+    CLUSTER_ORACLE_DEVIATION = 0,
+    CLUSTER_ORACLE_MAX = 1
+  };
+  vtkSetClampMacro(ClusterOracle, int, CLUSTER_ORACLE_DEVIATION, CLUSTER_ORACLE_MAX);
+  vtkGetMacro(ClusterOracle, int);
   vtkSetClampMacro(VisRays, int, 1, 255);
   vtkGetMacro(VisRays, int);
   ///@}
@@ -132,6 +142,7 @@ protected:
   int Seed = 1;
   int VisRays = 16;
   double PartialRefine = 16;
+  int ClusterOracle = CLUSTER_ORACLE_DEVIATION;
   int QuadOrder = 3;
   int Threads = 0;
 

@@ -312,3 +312,51 @@ TEST(Clustering, FormFactorsRendersAClusteredSolution) {
   const double a = mean("formfactors", se1), b = mean("nee", se2);
   EXPECT_NEAR(a, b, 5 * std::hypot(se1, se2));
 }
+
+// The deviation oracle (RadiosityOptions::clusterOracle) refines a partly visible cluster link
+// further only as far as its source's radiance strays from the cluster's mean. Its inputs, per
+// cluster: the mean of the patches' radiance and their mean absolute deviation from it, both by
+// area * exposure, against the definition evaluated here from each cluster's patch range, on a
+// restored solution whose patch radiances are set by hand (two values, alternating; exposures
+// varied), and 0 for uniform radiance.
+TEST(Clustering, RadianceDeviationIsTheWeightedMeanAbsoluteDeviation) {
+  const PatchMesh mesh = lampBox(0.1);
+  const auto solver = solved(mesh, Clustering::On, 1e30, 1);
+  const RadiositySolution& base = solver->solution();
+  ASSERT_GT(base.clusterLinks(), size_t(0));
+  const int P = base.patches();
+  for (bool uniform : {false, true}) {
+    std::vector<Element> el = base.elements();
+    std::vector<double> exposure(static_cast<size_t>(P));
+    for (int p = 0; p < P; ++p) {
+      el[size_t(p)].L = RGB(uniform || p % 2 ? 1.0 : 3.0, 0.5, 0.25);
+      exposure[size_t(p)] = 0.25 + 0.5 * double(p % 3) / 2;
+    }
+    const RadiositySolution s = RadiositySolution::restore(mesh, el, base.links(), exposure);
+    const auto& order = s.clusters().order();
+    double worstMean = 0, worstDev = 0, largest = 0;
+    for (int c = 0; c < s.clusters().size(); ++c) {
+      const ClusterNode& nd = s.clusters().node(c);
+      double A = 0, AL = 0;
+      for (int i = nd.first; i < nd.first + nd.count; ++i) {
+        const int p = order[size_t(i)];
+        A += el[size_t(p)].area * exposure[size_t(p)];
+        AL += el[size_t(p)].area * exposure[size_t(p)] * el[size_t(p)].L.r;
+      }
+      const double mean = AL / A;
+      double dev = 0;
+      for (int i = nd.first; i < nd.first + nd.count; ++i) {
+        const int p = order[size_t(i)];
+        dev += el[size_t(p)].area * exposure[size_t(p)] * std::abs(el[size_t(p)].L.r - mean);
+      }
+      dev /= A;
+      worstMean = std::max(worstMean, std::abs(s.clusterMeanRadiance(c) - mean));
+      worstDev = std::max(worstDev, std::abs(s.clusterRadianceDeviation(c) - dev));
+      largest = std::max(largest, s.clusterRadianceDeviation(c));
+    }
+    EXPECT_LT(worstMean, 1e-12);
+    EXPECT_LT(worstDev, 1e-12);
+    if (uniform) EXPECT_LT(largest, 1e-12);
+    else EXPECT_GT(largest, 0.5);  // (two values 2 apart: up to 1 at an even split)
+  }
+}
