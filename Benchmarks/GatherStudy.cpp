@@ -38,6 +38,26 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// Rays per second of query(scene, ctx, i) over i in [0, nrays), on `threads` threads; the
+// queries' results (hit or blocked) are summed so that none is optimised away.
+template <class Query>
+double raysPerSecond(const RayScene& rs, int threads, size_t nrays, Query&& query) {
+  RTCScene scene = static_cast<RTCScene>(rs.embreeScene());
+  std::atomic<size_t> hits{0};
+  tbb::task_arena arena(threads);
+  auto t0 = Clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nrays, 4096), [&](const tbb::blocked_range<size_t>& r) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      size_t h = 0;
+      for (size_t i = r.begin(); i < r.end(); ++i) h += query(scene, ctx, i) ? 1 : 0;
+      hits += h;
+    });
+  });
+  return double(nrays) / since(t0);
+}
+
 // Raw Embree: rtcOccluded1 between random point pairs on two different patches that face each
 // other (the kind of ray the gather casts: x in front of y's patch and y in front of x's), with
 // the ends offset off the surfaces the way the gather does; no other work. Rays per second.
@@ -64,28 +84,14 @@ double rawOcclusionRate(const RadiositySolver& s, int threads, size_t nrays) {
     for (int c = 0; c < 3; ++c) { org[3 * i + c] = float(x[c]); dir[3 * i + c] = float(d[c]); }
     tfar[i] = float(std::max(0.0, len - rs.offset()));
   }
-  RTCScene scene = static_cast<RTCScene>(rs.embreeScene());
-  std::atomic<size_t> hits{0};
-  tbb::task_arena arena(threads);
-  auto t0 = Clock::now();
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, nrays, 4096), [&](const tbb::blocked_range<size_t>& r) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      size_t h = 0;
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        RTCRay ray;
-        ray.org_x = org[3 * i]; ray.org_y = org[3 * i + 1]; ray.org_z = org[3 * i + 2];
-        ray.dir_x = dir[3 * i]; ray.dir_y = dir[3 * i + 1]; ray.dir_z = dir[3 * i + 2];
-        ray.tnear = 0; ray.tfar = tfar[i]; ray.mask = ~0u; ray.time = 0; ray.flags = 0;
-        rtcOccluded1(scene, &ctx, &ray);
-        h += ray.tfar < 0;
-      }
-      hits += h;
-    });
+  return raysPerSecond(rs, threads, nrays, [&](RTCScene scene, RTCIntersectContext& ctx, size_t i) {
+    RTCRay ray;
+    ray.org_x = org[3 * i]; ray.org_y = org[3 * i + 1]; ray.org_z = org[3 * i + 2];
+    ray.dir_x = dir[3 * i]; ray.dir_y = dir[3 * i + 1]; ray.dir_z = dir[3 * i + 2];
+    ray.tnear = 0; ray.tfar = tfar[i]; ray.mask = ~0u; ray.time = 0; ray.flags = 0;
+    rtcOccluded1(scene, &ctx, &ray);
+    return ray.tfar < 0;
   });
-  double t = since(t0);
-  return double(nrays) / t;
 }
 
 // Raw Embree closest-hit queries (rtcIntersect1) from random points on the patches in cosine
@@ -106,28 +112,15 @@ double rawIntersectRate(const RadiositySolver& s, int threads, size_t nrays) {
     const Vec3 d = glm::normalize(l.x * t + l.y * b + l.z * a.normal);
     for (int c = 0; c < 3; ++c) { org[3 * i + c] = float(x[c]); dir[3 * i + c] = float(d[c]); }
   }
-  RTCScene scene = static_cast<RTCScene>(rs.embreeScene());
-  std::atomic<size_t> hits{0};
-  tbb::task_arena arena(threads);
-  auto t0 = Clock::now();
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, nrays, 4096), [&](const tbb::blocked_range<size_t>& r) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      size_t h = 0;
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        RTCRayHit rh;
-        rh.ray.org_x = org[3 * i]; rh.ray.org_y = org[3 * i + 1]; rh.ray.org_z = org[3 * i + 2];
-        rh.ray.dir_x = dir[3 * i]; rh.ray.dir_y = dir[3 * i + 1]; rh.ray.dir_z = dir[3 * i + 2];
-        rh.ray.tnear = 0; rh.ray.tfar = FLT_MAX; rh.ray.mask = ~0u; rh.ray.time = 0; rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene, &ctx, &rh);
-        h += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-      }
-      hits += h;
-    });
+  return raysPerSecond(rs, threads, nrays, [&](RTCScene scene, RTCIntersectContext& ctx, size_t i) {
+    RTCRayHit rh;
+    rh.ray.org_x = org[3 * i]; rh.ray.org_y = org[3 * i + 1]; rh.ray.org_z = org[3 * i + 2];
+    rh.ray.dir_x = dir[3 * i]; rh.ray.dir_y = dir[3 * i + 1]; rh.ray.dir_z = dir[3 * i + 2];
+    rh.ray.tnear = 0; rh.ray.tfar = FLT_MAX; rh.ray.mask = ~0u; rh.ray.time = 0; rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &ctx, &rh);
+    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   });
-  return double(nrays) / since(t0);
 }
 
 struct Run {

@@ -72,6 +72,10 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
            o.clusterOracle,
            std::vector<std::pair<std::string, ClusterOracle>>{{"deviation", ClusterOracle::Deviation},
                                                               {"max", ClusterOracle::Max}});
+  v.number(OptionInfo{"memory-limit", "MemoryLimit",
+                      "GiB the solver's links and elements may take (0: three quarters of the machine's memory)", 0,
+                      1e6},
+           o.memoryLimitGiB);
   using Closure = RadiosityOptions::Closure;
   v.choice(OptionInfo{"closure", "Closure",
                       "closure correction: each leaf's gather scaled by its own closure over the hierarchy's (on) or not (off)"},

@@ -13,6 +13,8 @@
 #include <limits>
 #include <numeric>
 #include <sys/resource.h>
+#include <unistd.h>
+#include <cstdio>
 
 namespace rg {
 
@@ -152,6 +154,12 @@ RadiositySolver::RadiositySolver(const PatchMesh& mesh, RadiosityOptions opt)
   }
   sol_.pullClusters();
   threshold_ *= opt_.eps;
+  if (opt_.memoryLimitGiB > 0) {
+    memoryBudget_ = opt_.memoryLimitGiB * double(1ull << 30);
+  } else {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    memoryBudget_ = pages > 0 && page > 0 ? 0.75 * double(pages) * double(page) : HUGE_VAL;
+  }
   minArea_ = opt_.minAreaRel * totalArea;
   sol_.rays_ = std::make_shared<const RayScene>(polys);
   sol_.buildFrames();
@@ -355,6 +363,7 @@ void RadiositySolver::buildInitialLinks() {
     // The dual walk (no rays; O(n) links), then the candidates evaluated in blocks, with
     // progress between them.
     linkPair(clusterRef(0), clusterRef(0), cand);
+    checkMemory(cand.size(), "initial linking");
     const size_t block = 1 << 16;
     std::vector<Link> part;
     for (size_t b0 = 0; b0 < cand.size(); b0 += block) {
@@ -382,10 +391,23 @@ void RadiositySolver::buildInitialLinks() {
         cand.push_back(Link::candidate(i, j));
       }
     }
+    checkMemory(sol_.links_.size() + cand.size(), "initial linking");
     evaluate(cand);
     keep(cand);
     if (!report(0.5 * double(i) / n, "initial links")) throw Error("radiosity: aborted", ErrorKind::Aborted);
   }
+}
+
+void RadiositySolver::checkMemory(size_t links, const char* phase) const {
+  const double bytes = double(links) * sizeof(Link) + double(sol_.elements_.size()) * sizeof(Element);
+  if (!(bytes > memoryBudget_)) return;
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "radiosity: %s would take %.3g GiB for its links and elements (%zu links, %zu elements), past "
+                "the memory limit of %.3g GiB (--memory-limit; the default is three quarters of this machine's "
+                "memory); raise --eps or --min-area, or the limit",
+                phase, bytes / double(1ull << 30), links, sol_.elements_.size(), memoryBudget_ / double(1ull << 30));
+  throw Error(msg, ErrorKind::IO);
 }
 
 void RadiositySolver::subdivide(int e) {
@@ -522,6 +544,7 @@ void RadiositySolver::refinePass(bool& changed) {
         pending.push_back(c);
       }
     }
+    checkMemory(keep.size() + work.size() + pending.size(), "refinement");
     evaluate(pending);
     work = std::move(pending);
     if (!report(0.5 + 0.5 * std::min(1.0, double(keep.size()) / (keep.size() + work.size() + 1)), "refine"))

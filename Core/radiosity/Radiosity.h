@@ -41,6 +41,10 @@ struct RadiosityOptions {
   double tolerance = 1e-5;
   int maxIterations = 200; ///< gather + push-pull sweeps per solve
   int maxRefinePasses = 10;
+  /// GiB the link and element stores may take while solving (0: three quarters of the machine's
+  /// physical memory). Past it the solve stops with an I/O error that says how far it got,
+  /// rather than the process being killed for its memory.
+  double memoryLimitGiB = 0;
   /// Clustering (radiosity/Cluster.h): links may start from clusters of patches, so that the
   /// initial linking is O(n log n) instead of all pairs. Auto: on from kAutoClusterPatches
   /// patches.
@@ -51,8 +55,9 @@ struct RadiosityOptions {
   /// the link's receiver, so where visibility and radiance vary together over the source (the
   /// floor in a block's shadow, hidden from the receiver too) the link carries the wrong mean.
   /// Cornell box at 1,281 patches, reflected power against all pairs: -1.24% at 1, -0.61% at 4,
-  /// -0.31% at 16 (84 k, 94 k, 124 k links); RenderPark's office3 at its mapped eps: 119 s,
-  /// 135 s, 204 s on 2 threads.
+  /// -0.31% at 16 (84 k, 94 k, 124 k links; with ClusterOracle::Max, which was the only one
+  /// then); RenderPark's office3 at its mapped eps: 119 s, 135 s, 204 s on 2 threads. What the
+  /// factor multiplies is clusterOracle's.
   double partialRefine = 16;
   /// The cluster links' oracle. Max: pi * max(F, Fspread) * A_r * L_max(source), times
   /// partialRefine when partly visible. Deviation: that bound once, plus, when partly visible,
@@ -162,6 +167,9 @@ private:
   Bounds endpointBox(int32_t ref) const;
   void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
   void subdivide(int e);
+  /// Throws (ErrorKind::IO) when `links` links and the elements would pass memoryBudget_.
+  void checkMemory(size_t links, const char* phase) const;
+  double memoryBudget_ = 0;  ///< bytes (RadiosityOptions::memoryLimitGiB)
   /// Push-pull: what the ancestors gathered from non-emitting elements (`down`), emitting ones
   /// (`downE`) and clusters (`downC`).
   RGB pushPull(int e, const RGB& down, const RGB& downE, const RGB& downC);

@@ -154,6 +154,12 @@
         <Documentation>Clustered solves: a partly visible cluster link is refined at this times
         its error bound (1: as any link). Higher is more accurate and slower.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="MemoryLimit" label="Memory Limit (GiB)" command="SetMemoryLimit"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1e6"/>
+        <Documentation>GiB the solver's links and elements may take; past it the filter reports an
+        error and outputs nothing. 0: three quarters of the machine's memory.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="ClusterOracle" label="Partly Visible Cluster Bound" command="SetClusterOracle"
                          number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">

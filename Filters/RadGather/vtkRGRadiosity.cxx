@@ -52,6 +52,7 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
     opt.seed = static_cast<uint64_t>(this->Seed);
     opt.visRays = this->VisRays;
     opt.partialRefine = this->PartialRefine;
+    opt.memoryLimitGiB = this->MemoryLimit;
     opt.clusterOracle = this->ClusterOracle == CLUSTER_ORACLE_MAX ? rg::RadiosityOptions::ClusterOracle::Max
                                                                   : rg::RadiosityOptions::ClusterOracle::Deviation;
     opt.quadOrder = this->QuadOrder;
@@ -112,6 +113,7 @@ void vtkRGRadiosity::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Seed: " << this->Seed << "\n"
      << indent << "VisRays: " << this->VisRays << "\n"
      << indent << "PartialRefine: " << this->PartialRefine << "\n"
+     << indent << "MemoryLimit: " << this->MemoryLimit << "\n"
      << indent << "ClusterOracle: " << (this->ClusterOracle == CLUSTER_ORACLE_MAX ? "max" : "deviation") << "\n"
      << indent << "QuadOrder: " << this->QuadOrder << "\n"
      << indent << "Threads: " << this->Threads << "\n";

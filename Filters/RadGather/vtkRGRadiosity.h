@@ -112,6 +112,10 @@ public:
   };
   vtkSetClampMacro(ClusterOracle, int, CLUSTER_ORACLE_DEVIATION, CLUSTER_ORACLE_MAX);
   vtkGetMacro(ClusterOracle, int);
+  /// GiB the solver's links and elements may take (0, the default: three quarters of the
+  /// machine's memory); past it the filter reports an error and outputs nothing.
+  vtkSetClampMacro(MemoryLimit, double, 0.0, 1e6);
+  vtkGetMacro(MemoryLimit, double);
   vtkSetClampMacro(VisRays, int, 1, 255);
   vtkGetMacro(VisRays, int);
   ///@}
@@ -143,6 +147,7 @@ protected:
   int VisRays = 16;
   double PartialRefine = 16;
   int ClusterOracle = CLUSTER_ORACLE_DEVIATION;
+  double MemoryLimit = 0;
   int QuadOrder = 3;
   int Threads = 0;
 

@@ -102,6 +102,22 @@ TEST(Cli, BadInputsFailCleanly) {
   EXPECT_EQ(r.code, 1) << r.out;
 }
 
+// A solve whose links and elements would pass --memory-limit stops with an I/O error (exit 2)
+// that names the limit and how far it got, and writes nothing; the default limit (three
+// quarters of the machine's memory) solves the same scene. The Cornell box's refinement holds
+// about 40 k links (32 bytes) and 1 k elements (248 bytes): about 1.5 MiB, so 1 MiB stops it.
+TEST(Cli, MemoryLimitStopsTheSolveCleanly) {
+  std::string out = rgtest::tempPath("memory_limit.vtp");
+  std::remove(out.c_str());
+  CliRun r = run("solve " RG_DATA_DIR "/cornell_box.obj --quiet --memory-limit 0.0009765625 --out " + out);
+  EXPECT_EQ(r.code, 2) << r.out;
+  for (const char* part : {"I/O error", "memory limit of 0.000977 GiB", "links", "elements", "raise --eps"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << part << " not in: " << r.out;
+  EXPECT_FALSE(std::ifstream(out).good());
+  r = run("solve " RG_DATA_DIR "/cornell_box.obj --quiet --out " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
 TEST(Cli, RendersTheCornellBox) {
   std::string exr = rgtest::tempPath("cornell_render.exr");
   std::string png = rgtest::tempPath("cornell_render.png");

@@ -202,7 +202,7 @@ TEST(Clustering, HiddenAreaDoesNotDiluteALamp) {
 // Against all pairs on the Cornell box (1,281 patches) at the default eps: the clustered
 // solution's reflected power within 0.6% (measured -0.30%; the unclustered solution's own
 // discretisation error is larger: its total power moves 0.4% from 100 to 50 mm patches), and
-// within 0.4% at eps 2e-5 (measured +0.03%). With --partial-refine 1 the first fails (-1.2%, with
+// within 0.4% at eps 2e-5 (measured -0.05%; +0.03% with --cluster-oracle max). With --partial-refine 1 the first fails (-1.2%, with
 // 84 k links instead of 124 k): the knob must buy accuracy with links.
 TEST(Clustering, AgreesWithAllPairsOnTheCornellBox) {
   const PatchMesh mesh = cornell(50);
