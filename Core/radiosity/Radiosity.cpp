@@ -464,22 +464,22 @@ void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, 
                                         bool& changed) {
   const double Ar = sol_.endpointArea(l.receiver), As = sol_.endpointArea(l.source);
   const double f = kPi * std::max(l.F, double(l.Fspread)) * Ar;
-  double oracle;
-  if (opt_.clusterOracle == RadiosityOptions::ClusterOracle::Max) {
-    const double Ls = l.fromCluster() ? sol_.clusterMaxRadiance(clusterOfRef(l.source)) : sol_.elements_[size_t(l.source)].L.maxc();
-    oracle = f * Ls * (l.vis < 1 ? opt_.partialRefine : 1.0);
-  } else {
-    // The bound on the transport (the source's brightest patch, as for any link), and, when the
-    // link is partly visible, partialRefine - 1 times what visibility can make of it: the
-    // deviation of a source cluster's radiance from its mean (a mean weighted by exposure to the
-    // whole scene, not to this receiver, is off by at most that), and all of the light for a
-    // receiver cluster (spread over its patches by orientation, hidden ones too).
-    const int c = l.fromCluster() ? clusterOfRef(l.source) : -1;
-    const double Lmax = c >= 0 ? sol_.clusterMaxRadiance(c) : sol_.elements_[size_t(l.source)].L.maxc();
-    const double Lmean = c >= 0 ? sol_.clusterMeanRadiance(c) : Lmax;
-    const double dev = c >= 0 ? sol_.clusterRadianceDeviation(c) : 0.0;
-    oracle = f * Lmax;
-    if (l.vis < 1) oracle += f * (opt_.partialRefine - 1) * (dev + (l.toCluster() ? Lmean : 0.0));
+  // The bound on the transport: the source's brightest patch, as for any link.
+  const int c = l.fromCluster() ? clusterOfRef(l.source) : -1;
+  const double Lmax = c >= 0 ? sol_.clusterMaxRadiance(c) : sol_.elements_[size_t(l.source)].L.maxc();
+  double oracle = f * Lmax;
+  if (l.vis < 1) {
+    if (opt_.clusterOracle == RadiosityOptions::ClusterOracle::Max) {
+      oracle *= opt_.partialRefine;
+    } else {
+      // partialRefine - 1 times what visibility can make of it: the deviation of a source
+      // cluster's radiance from its mean (a mean weighted by exposure to the whole scene, not to
+      // this receiver, is off by at most that), and all of the light for a receiver cluster
+      // (spread over its patches by orientation, hidden ones too).
+      const double Lmean = c >= 0 ? sol_.clusterMeanRadiance(c) : Lmax;
+      const double dev = c >= 0 ? sol_.clusterRadianceDeviation(c) : 0.0;
+      oracle += f * (opt_.partialRefine - 1) * (dev + (l.toCluster() ? Lmean : 0.0));
+    }
   }
   if (!(oracle > threshold_)) { keep.push_back(l); return; }
   const bool rOk = l.toCluster() || Ar * 0.25 >= minArea_, sOk = l.fromCluster() || As * 0.25 >= minArea_;

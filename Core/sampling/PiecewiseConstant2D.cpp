@@ -35,10 +35,10 @@ PiecewiseConstant2D::PiecewiseConstant2D(int n, const std::vector<double>& w) : 
   const bool uniform = !(total > 0) || !std::isfinite(total);
   std::vector<double> d(size_t(n) * n);
   for (int i = 0; i < n * n; ++i) d[size_t(i)] = uniform ? 1.0 : w[size_t(i)] * double(n) * n / total;
-  stride_ = size_t(n) + 1 + (size_t(n) + sizeof(float) - 1) / sizeof(float);
-  data_.assign(stride_ * (size_t(n) + 1), 0.f);
-  auto mutableCdf = [&](int k) { return data_.data() + size_t(k) * stride_; };
-  auto mutableStart = [&](int k) { return reinterpret_cast<uint8_t*>(mutableCdf(k) + n + 1); };
+  rowCdf_.assign(size_t(n) + 1, 0.f);
+  colCdf_.assign(size_t(n) * (n + 1), 0.f);
+  rowStart_.resize(size_t(n));
+  colStart_.resize(size_t(n) * n);
   std::vector<double> rowMass(size_t(n), 0.0), acc(size_t(n) + 1);
   double all = 0;
   for (int r = 0; r < n; ++r) {
@@ -46,25 +46,24 @@ PiecewiseConstant2D::PiecewiseConstant2D(int n, const std::vector<double>& w) : 
     for (int c = 0; c < n; ++c) acc[c + 1] = acc[c] + d[size_t(r) * n + c];
     rowMass[size_t(r)] = acc[n];
     all += acc[n];
-    float* cdf = mutableCdf(1 + r);
+    float* cdf = &colCdf_[size_t(r) * (n + 1)];
     for (int c = 1; c < n; ++c) cdf[c] = acc[n] > 0 ? float(acc[c] / acc[n]) : float(c) / n;
     cdf[n] = 1.f;
-    buildStart(cdf, n, mutableStart(1 + r));
+    buildStart(cdf, n, &colStart_[size_t(r) * n]);
   }
-  float* rowCdf = mutableCdf(0);
   double run = 0;
   for (int r = 1; r < n; ++r) {
     run += rowMass[size_t(r - 1)];
-    rowCdf[r] = float(run / all);
+    rowCdf_[r] = float(run / all);
   }
-  rowCdf[n] = 1.f;
-  buildStart(rowCdf, n, mutableStart(0));
+  rowCdf_[n] = 1.f;
+  buildStart(rowCdf_.data(), n, rowStart_.data());
 }
 
 double PiecewiseConstant2D::sample(double& u0, double& u1) const {
   if (n_ == 0) return 1.0;
-  const int r = invert(cdf(0), start(0), n_, u0);
-  const int c = invert(cdf(1 + r), start(1 + r), n_, u1);
+  const int r = invert(rowCdf_.data(), rowStart_.data(), n_, u0);
+  const int c = invert(&colCdf_[size_t(r) * (n_ + 1)], &colStart_[size_t(r) * n_], n_, u1);
   u0 = (r + u0) / n_;
   u1 = (c + u1) / n_;
   return cellDensity(r, c);
@@ -72,9 +71,8 @@ double PiecewiseConstant2D::sample(double& u0, double& u1) const {
 
 double PiecewiseConstant2D::cellDensity(int r, int c) const {
   // From the very cdfs the sampling inverts, so the density is the sampling's to the last bit.
-  const float* rows = cdf(0);
-  const float* cols = cdf(1 + r);
-  return double(n_) * n_ * (double(rows[r + 1]) - double(rows[r])) * (double(cols[c + 1]) - double(cols[c]));
+  const float* cdf = &colCdf_[size_t(r) * (n_ + 1)];
+  return double(n_) * n_ * (double(rowCdf_[r + 1]) - double(rowCdf_[r])) * (double(cdf[c + 1]) - double(cdf[c]));
 }
 
 double PiecewiseConstant2D::density(double u0, double u1) const {

@@ -4,7 +4,6 @@
 // set of pairs stays stratified within each row's share. Used by the guided hemisphere of nee
 // (gather/HemisphereGuide.h), whose grid lives on the square that the concentric map sends to
 // the cosine-weighted hemisphere.
-#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -25,16 +24,13 @@ public:
 
 private:
   double cellDensity(int r, int c) const;
-  // Cdf k (0: the rows' marginal, 1 + r: row r's columns): n + 1 floats, then, for each of n
-  // equal bins of u, the first cell whose upper end exceeds the bin's start (the search starts
-  // there: a step or two, not a bisection), n bytes.
-  const float* cdf(int k) const { return data_.data() + std::size_t(k) * stride_; }
-  const uint8_t* start(int k) const { return reinterpret_cast<const uint8_t*>(cdf(k) + n_ + 1); }
   int n_ = 0;
-  std::size_t stride_ = 0;  // floats per cdf and its starts
-  // One block: the grids of many receivers are read at random by every sample, and a sample
-  // reads the marginal and one row, adjacent to each other's start tables.
-  std::vector<float> data_;
+  // Floats: the grids of many receivers are read at random by every sample.
+  std::vector<float> rowCdf_;   // n + 1
+  std::vector<float> colCdf_;   // n rows of n + 1
+  // Per cdf, for each of n equal bins of u, the first cell whose upper end exceeds the bin's
+  // start: the search starts there (a step or two, not a bisection).
+  std::vector<uint8_t> rowStart_, colStart_;
 };
 
 } // namespace rg
