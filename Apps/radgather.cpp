@@ -138,6 +138,19 @@ void printWarnings(const rg::Scene& scene) {
     std::fprintf(stderr, "radgather: warning: (%zu warnings in all, %zu shown)\n", scene.warningCount, shown);
 }
 
+// What the mesher dropped that changes the scene's light, not only its shape.
+void printMeshWarnings(const rg::Scene& scene, const rg::PatchMesh& mesh) {
+  const rg::MeshReport& r = mesh.report;
+  if (r.droppedDuplicate == 0) return;
+  auto line = [&](int f) { return f >= 0 && size_t(f) < scene.faces.size() ? scene.faces[size_t(f)].sourceLine : 0; };
+  std::fprintf(stderr,
+               "radgather: warning: %d faces repeat an earlier face (the same vertices in the same order) and "
+               "were dropped; the first, input face %d (line %d), repeats face %d (line %d). An object included "
+               "twice would count its light twice.\n",
+               r.droppedDuplicate, r.firstDuplicate, line(r.firstDuplicate), r.firstDuplicateOf,
+               line(r.firstDuplicateOf));
+}
+
 void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s,
                   const std::function<void(const rg::Scene&)>& afterLoad = {}) {
   s.rep.scene = a.scene;
@@ -151,6 +164,7 @@ void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s,
   s.rep.patchSize = a.mo.maxEdge;
   s.mesh = rg::meshScene(s.scene, a.mo);
   s.rep.timeMesh = since(t);
+  printMeshWarnings(s.scene, s.mesh);
   a.ro.progress = [&](double f, const char* ph) { return progress(f, ph); };
   s.solver = std::make_unique<rg::RadiositySolver>(s.mesh, a.ro);
   s.solver->solve();
@@ -244,6 +258,7 @@ int runExport(const std::string& scenePath, const rg::MeshOptions& mo, const std
   rg::Scene scene = rg::loadScene(scenePath);
   printWarnings(scene);
   rg::PatchMesh mesh = rg::meshScene(scene, mo);
+  printMeshWarnings(scene, mesh);
   rg::exportScene(dir, mesh, scene.camera);
   std::printf("exported %zu patches in %zu materials to %s\n", mesh.patches.size(), mesh.materials.size(),
               dir.c_str());

@@ -20,9 +20,10 @@ std::string summaryText(const SolveReport& r) {
   o << "RadGather solve: " << r.scene << "\n";
   std::snprintf(buf, sizeof buf,
                 "  mesh      %d input faces -> %d patches (%d quads, %d triangles); %d triangulated,"
-                " %d cut along %d contact edges, %d degenerate dropped, %d self-intersecting dropped\n",
+                " %d cut along %d contact edges, %d degenerate dropped, %d self-intersecting dropped,"
+                " %d duplicates dropped\n",
                 m.inputFaces, m.patches, m.quads, m.triangles, m.triangulated, m.imprinted, m.contactEdges,
-                m.droppedDegenerate, m.droppedSelfIntersecting);
+                m.droppedDegenerate, m.droppedSelfIntersecting, m.droppedDuplicate);
   o << buf;
   std::snprintf(buf, sizeof buf,
                 "  hierarchy %d elements (%d leaves, max level %d), %d links (%d full, %d partial,"
@@ -83,6 +84,7 @@ std::string statsJson(const SolveReport& r) {
                {"quads", m.quads},                {"triangles", m.triangles},
                {"triangulated", m.triangulated},  {"dropped_degenerate", m.droppedDegenerate},
                {"dropped_self_intersecting", m.droppedSelfIntersecting},
+               {"dropped_duplicate", m.droppedDuplicate},
                {"imprinted", m.imprinted},        {"contact_edges", m.contactEdges}};
   j["radiosity"] = {{"elements", s.elements},
                     {"leaves", s.leaves},

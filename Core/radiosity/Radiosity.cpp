@@ -638,6 +638,37 @@ constexpr double kSteerTolerance = 1e-3;
 //  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
 //    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
 //    a uniform furnace), and the sweeps go on from there.
+std::string RadiositySolver::divergenceMessage(double power, double most, int sweeps) const {
+  // The leaf whose links gather the most: the sum of F vis over its own links and its
+  // ancestors' (with the closure's scale on element sources), which is at most 1 for exact form
+  // factors and visibility.
+  const auto& el = sol_.elements_;
+  double worst = 0;
+  int at = -1;
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf()) continue;
+    double fromElements = 0, fromClusters = 0;
+    for (int a = int(i); a >= 0; a = el[size_t(a)].parent)
+      for (int k = sol_.linkOffset_[size_t(a)]; k < sol_.linkOffset_[size_t(a) + 1]; ++k) {
+        const Link& l = sol_.links_[size_t(k)];
+        (l.fromCluster() ? fromClusters : fromElements) += l.transport();
+      }
+    const double S = fromElements * closureScale(int(i), false) + fromClusters;
+    if (S > worst) { worst = S; at = int(i); }
+  }
+  char msg[768];
+  std::snprintf(msg, sizeof msg,
+                "radiosity: the solution diverges: after %d sweeps its power is %.3g W, past ten times the "
+                "most it can be (emitted / (1 - largest reflectance) = %.3g W). Some receivers gather more "
+                "light than surrounds them; the one that gathers most, patch %d (an element of area %.3g, "
+                "reflectance %.3g), has form factors summing to %.3g, where 1 is the most there can be: "
+                "overlapping or coincident surfaces facing it? (Faces repeated exactly are dropped when the "
+                "scene is meshed.)",
+                sweeps, power, most, at >= 0 ? el[size_t(at)].patch : -1, at >= 0 ? el[size_t(at)].area : 0.0,
+                at >= 0 ? el[size_t(at)].rho.maxc() : 0.0, worst);
+  return msg;
+}
+
 void RadiositySolver::solveSystem(double tol, bool last) {
   sol_.buildIndex();
   if (!last && steerClosure_ && closurePieces() > opt_.steerClosurePieces) {
@@ -667,6 +698,9 @@ void RadiositySolver::solveSystem(double tol, bool last) {
   auto& el = sol_.elements_;
   std::vector<RGB> before(el.size());
   double lastRel = -1, lastQ = -1;
+  double rhoMax = 0;
+  for (int p = 0; p < stats_.patches; ++p) rhoMax = std::max(rhoMax, el[size_t(p)].rho.maxc());
+  const double powerBound = rhoMax < 1 ? 10 * stats_.emittedPower / (1 - rhoMax) : HUGE_VAL;
   for (int it = 0; it < opt_.maxIterations; ++it) {
     for (size_t i = 0; i < el.size(); ++i) before[i] = el[i].L;
     sweep();
@@ -685,6 +719,16 @@ void RadiositySolver::solveSystem(double tol, bool last) {
     stats_.lastRelChange = rel;
     if (!report(lastFraction_, "solve")) throw Error("radiosity: aborted", ErrorKind::Aborted);
     const double q = lastRel > 0 ? rel / lastRel : 0.0;
+    // From below, the changes shrink (q < 1) in any scene whose receivers gather less than all
+    // the light around them. Changes that keep growing mean some do not: a solve that goes on
+    // would end at 1e13 and beyond, so it stops here and names the receiver.
+    // Light reflected at most rho_max per bounce gives a total power of at most
+    // P_emitted / (1 - rho_max). Past ten times that the solve diverges (a receiver gathers more
+    // than surrounds it: coincident surfaces), and going on would end in 1e13, then inf and NaN.
+    // (Transient growth is no proof: without the closure correction a rho = 0.99 furnace's
+    // changes grow for a while and it still converges, at 3.4 times the exact power.)
+    const double power = patchPower();
+    if (!(power <= powerBound)) throw Error(divergenceMessage(power, powerBound / 10, it + 1), ErrorKind::Input);
     lastRel = rel;
     // q is known from the second sweep of a sequence on: one change alone (the first sweep, or
     // the first after an extrapolation, whose change is (1 - q) times its overshoot) says nothing.

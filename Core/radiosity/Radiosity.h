@@ -165,6 +165,8 @@ private:
   /// One facing shadow-ray pair between patches px and py, for the patches' exposure.
   void countExposure(int px, int py, bool visible) const;
   Bounds endpointBox(int32_t ref) const;
+  /// Why a solve whose power passed its bound stops: the leaf whose links gather the most.
+  std::string divergenceMessage(double power, double most, int sweeps) const;
   void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
   void subdivide(int e);
   /// Throws (ErrorKind::IO) when `links` links and the elements would pass memoryBudget_.

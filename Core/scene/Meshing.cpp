@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <list>
 #include <memory>
 #include <unordered_map>
@@ -168,6 +169,7 @@ private:
   double scale_;
   PatchMesh out_;
   std::unique_ptr<EdgeGrid> grid_;
+  std::map<std::vector<int64_t>, int> seenFaces_;
   std::vector<Vec3> faceNormal_;  ///< per input face, for the contact query (0 if degenerate)
 
   // The contact segments of face fi (plane through c with normal n, frame t, b; its projection
@@ -237,6 +239,36 @@ private:
   }
 
   // Remove repeated and collinear vertices; lengths are compared relative to the scene size.
+  // A face with the vertices of an earlier one, in the same cyclic order (so facing the same
+  // way), is dropped: a scene that holds an object twice (RenderPark's hospital includes its
+  // furniture from two files) would otherwise count its light twice, and a receiver's form
+  // factors to the pair sum past 1, which makes the radiosity iteration diverge. Vertices are
+  // compared on a grid of 1e-9 of the scene's diagonal; the same vertices in reverse order (a
+  // two-sided sheet) are kept.
+  bool isDuplicate(const std::vector<Vec3>& p, int fi) {
+    const double q = 1e-9 * scale_;
+    std::vector<int64_t> key;
+    key.reserve(3 * p.size());
+    for (const Vec3& v : p)
+      for (int c = 0; c < 3; ++c) key.push_back(std::llround(v[c] / q));
+    // Rotate to start at the smallest vertex, so that any starting vertex gives the same key.
+    const size_t n = p.size();
+    size_t best = 0;
+    for (size_t i = 1; i < n; ++i)
+      if (std::lexicographical_compare(key.begin() + long(3 * i), key.begin() + long(3 * i + 3),
+                                       key.begin() + long(3 * best), key.begin() + long(3 * best + 3)))
+        best = i;
+    std::rotate(key.begin(), key.begin() + long(3 * best), key.end());
+    const auto [it, inserted] = seenFaces_.emplace(std::move(key), fi);
+    if (inserted) return false;
+    MeshReport& r = out_.report;
+    if (r.droppedDuplicate++ == 0) {
+      r.firstDuplicate = fi;
+      r.firstDuplicateOf = it->second;
+    }
+    return true;
+  }
+
   std::vector<Vec3> cleanLoop(const std::vector<Vec3>& in) const {
     const double tol = 1e-12 * scale_;
     std::vector<Vec3> p;
@@ -327,6 +359,7 @@ private:
     for (int idx : f.vertices) raw.push_back(scene_.vertices[idx]);
     std::vector<Vec3> p = cleanLoop(raw);
     if (p.size() < 3) { out_.report.droppedDegenerate++; return; }
+    if (isDuplicate(p, fi)) return;
     Vec3 nn = newell(p);
     double twiceArea = glm::length(nn);
     if (!(twiceArea > 2e-14 * scale_ * scale_)) { out_.report.droppedDegenerate++; return; }

@@ -29,6 +29,10 @@ struct MeshReport {
   int inputFaces = 0;
   int droppedDegenerate = 0;   ///< zero-area, collinear or too few distinct vertices
   int droppedSelfIntersecting = 0;
+  /// Faces with the same vertices in the same order as an earlier face (dropped), and the first
+  /// such pair (input face indices; -1: none).
+  int droppedDuplicate = 0;
+  int firstDuplicate = -1, firstDuplicateOf = -1;
   int triangulated = 0;        ///< faces split into triangles (non-convex, non-planar, or > 4 vertices)
   int imprinted = 0;           ///< faces cut along the edges of objects resting on them (contactGap)
   int contactEdges = 0;        ///< segments cut into them (the edges, clipped to each face)

@@ -52,6 +52,15 @@ int vtkRGMesher::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     addCount(fd, "InputFaces", mesh.report.inputFaces);
     addCount(fd, "DroppedDegenerate", mesh.report.droppedDegenerate);
     addCount(fd, "DroppedSelfIntersecting", mesh.report.droppedSelfIntersecting);
+    addCount(fd, "DroppedDuplicate", mesh.report.droppedDuplicate);
+    if (mesh.report.droppedDuplicate > 0)
+    {
+      vtkWarningMacro(<< mesh.report.droppedDuplicate
+                      << " faces repeat an earlier face (the same vertices in the same order) and were dropped; "
+                         "the first, input cell "
+                      << cellIds[size_t(mesh.report.firstDuplicate)] << ", repeats cell "
+                      << cellIds[size_t(mesh.report.firstDuplicateOf)]);
+    }
     addCount(fd, "Triangulated", mesh.report.triangulated);
     addCount(fd, "Imprinted", mesh.report.imprinted);
     addCount(fd, "SkippedCells", skipped);

@@ -10,7 +10,7 @@
  * Output: one cell per patch (unshared double points) with cell arrays Reflectance,
  * Emission, Normals, Area, PatchId and SourceFace (the input cell id the patch came from).
  * The input's field data (e.g. the scene camera) is passed on; the field arrays
- * InputFaces, DroppedDegenerate, DroppedSelfIntersecting, Triangulated and SkippedCells
+ * InputFaces, DroppedDegenerate, DroppedSelfIntersecting, DroppedDuplicate, Triangulated and SkippedCells
  * report what the mesher did.
  */
 #ifndef vtkRGMesher_h

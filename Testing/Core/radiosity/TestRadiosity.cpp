@@ -359,6 +359,27 @@ TEST(Radiosity, SliversAndTinyPatchesStayFinite) {
 // quadrature's closure error dC (sum of F over a patch's links minus 1, ~1e-6) moves it by
 // rho dC / (1 - rho), which is 1% at rho = 0.999 with dC = 1e-5: ill-conditioning of the
 // problem, not an error of the solver, and reported here.
+// A solve whose receivers gather more than surrounds them (every wall of a rho = 0.8 furnace
+// there twice, past the mesher, so that each receiver's form factors sum to 2 and a sweep
+// multiplies the light by 1.6) must stop with an input error that names the cause, not run on
+// to 1e13 or infinity. Without the check it returns NaN everywhere after 515 sweeps.
+TEST(RadiosityStability, DivergingSolveStopsWithAnError) {
+  PatchMesh mesh = meshScene(uniformBox(0.8, 1.0));
+  const size_t n = mesh.patches.size();
+  for (size_t i = 0; i < n; ++i) mesh.patches.push_back(mesh.patches[i]);
+  RadiositySolver s(mesh, patchLevelOptions());
+  try {
+    s.solve();
+    double worst = 0;
+    for (const auto& el : s.elements()) worst = std::max(worst, el.L.maxc());
+    FAIL() << "solved, with L up to " << worst << " after " << s.stats().iterations << " sweeps, " << s.stats().links << " links";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    expectContains(e.what(), {"diverges", "summing to 2", "coincident"});
+    if (getenv("RG_VERBOSE")) printf("%s\n", e.what());
+  }
+}
+
 TEST(RadiosityStability, HighReflectanceFurnaceConverges) {
   for (double rho : {0.9, 0.99, 0.999}) {
     const double E = 1.0, exact = E / (1 - rho);

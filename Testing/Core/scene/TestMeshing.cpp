@@ -2,6 +2,7 @@
 #include "scene/Meshing.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
+#include <algorithm>
 
 using namespace rg;
 using namespace rgtest;
@@ -70,6 +71,35 @@ TEST(Meshing, DegenerateFacesAreDroppedAndCounted) {
   EXPECT_EQ(m.report.inputFaces, 4);
   EXPECT_EQ(m.report.droppedDegenerate, 3);
   EXPECT_EQ(m.patches.size(), 1u);
+}
+
+// A scene that holds an object twice (RenderPark's hospital includes its furniture from two
+// files: 35,313 of its 70,815 faces) would count the light twice and make a receiver's form
+// factors sum past 1. Faces with an earlier face's vertices in the same cyclic order are dropped
+// from whichever vertex they start, with vertices of their own (equal positions, not indices);
+// the same vertices in reverse order (the other side of a sheet) are kept. With the start
+// vertex not normalised, the copies starting elsewhere are kept and this fails.
+TEST(Meshing, RepeatedFacesAreDroppedAndCounted) {
+  Scene s = uniformBox(0.5, 1.0);
+  const size_t n = s.faces.size();
+  for (size_t f = 0; f < n; ++f) {
+    std::vector<int> v;
+    for (int k = 0; k < 4; ++k) {
+      s.vertices.push_back(s.vertices[size_t(s.faces[f].vertices[(k + f) % 4])]);
+      v.push_back(int(s.vertices.size()) - 1);
+    }
+    s.faces.push_back({v, s.faces[f].material, 0});
+  }
+  Face back = s.faces[0];
+  std::reverse(back.vertices.begin(), back.vertices.end());
+  s.faces.push_back(back);
+  const PatchMesh m = meshScene(s);
+  EXPECT_EQ(m.report.droppedDuplicate, 6);
+  EXPECT_EQ(m.report.firstDuplicate, 6);
+  EXPECT_EQ(m.report.firstDuplicateOf, 0);
+  ASSERT_EQ(m.patches.size(), 7u);
+  EXPECT_EQ(m.patches.back().sourceFace, 12);
+  EXPECT_LT(glm::dot(m.patches.back().normal, m.patches[0].normal), -0.999);
 }
 
 TEST(Meshing, SelfIntersectingFaceIsDropped) {

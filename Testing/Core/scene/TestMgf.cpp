@@ -332,14 +332,17 @@ TEST(MgfPrimitives, SegmentsParameter) {
 }
 
 TEST(MgfPrimitives, MeshAndTransformedSphere) {
-  // The scene goes through the mesher as the CLI does: every face is kept.
+  // The scene goes through the mesher as the CLI does: every face is kept but one. The prism
+  // and the inward prism share their unit square at z = 0, facing the same way (-z), which
+  // the mesher drops from the second as a repeat (it would count that square's light twice).
   const rg::Scene s = rg::loadMgf(kDir + "/primitives.mgf");
   const rg::PatchMesh mesh = rg::meshScene(s);
   EXPECT_EQ(mesh.report.droppedDegenerate, 0);
   EXPECT_EQ(mesh.report.droppedSelfIntersecting, 0);
+  EXPECT_EQ(mesh.report.droppedDuplicate, 1);
   double area = 0;
   for (const auto& [name, p] : primitives(s)) area += p.area;
-  EXPECT_NEAR(mesh.totalArea(), area, 1e-9 * area);
+  EXPECT_NEAR(mesh.totalArea(), area - 1.0, 1e-9 * area);
 
   // A mirrored, scaled sphere stays outward-facing, with its radius scaled.
   TempDir d;
