@@ -26,84 +26,112 @@ namespace {
 using vtkxml::Out;
 constexpr int kDigits = 17;  // every double exactly
 
+// Each array in the raw appended block (SolutionFormat::Binary) or inline as ascii.
+struct ArrayOut {
+  std::ostream& o;
+  bool binary;
+  vtkxml::Appended block;
+  template <class T, class Fn>
+  void add(const char* name, int comps, size_t n, Fn value) {
+    if (binary) {
+      block.declare<T>(o, name, comps, n, value);
+    } else {
+      vtkxml::dataArray(o, vtkxml::typeName<T>(), name, comps, n, kDigits,
+                        [&](size_t i, int c) { return static_cast<T>(value(i, c)); });
+    }
+  }
+  void close() {
+    o << vtkxml::kPolyDataClose;
+    if (binary) block.finish(o);
+    o << vtkxml::kFileClose;
+  }
+};
+
 template <class Fn>
-void array(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
+void asciiArray(std::ostream& o, const char* type, const char* name, int comps, size_t n, Fn value) {
   vtkxml::dataArray(o, type, name, comps, n, kDigits, value);
 }
 
-const char* const kHeader = vtkxml::kPolyDataHeader;
-const char* const kFooter = vtkxml::kPolyDataFooter;
-
-void writeHierarchy(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& cam) {
+void writeHierarchy(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& cam, bool binary) {
   const auto& el = s.elements();
   size_t npts = 0;
   for (const auto& e : el) npts += size_t(e.poly.n);
   Out o(path);
-  o.f << kHeader;
+  o.f << vtkxml::kPolyDataHeader;
   if (cam) {
     o.f << "    <FieldData>\n";
     const Vec3* v[3] = {&cam->eye, &cam->target, &cam->up};
     const char* names[3] = {schema::kCameraEye, schema::kCameraTarget, schema::kCameraUp};
-    for (int k = 0; k < 3; ++k) array(o.f, "Float64", names[k], 3, 1, [&](size_t, int c) { return (*v[k])[c]; });
-    array(o.f, "Float64", schema::kCameraFovY, 1, 1, [&](size_t, int) { return cam->fovyDeg; });
+    for (int k = 0; k < 3; ++k) asciiArray(o.f, "Float64", names[k], 3, 1, [&](size_t, int c) { return (*v[k])[c]; });
+    asciiArray(o.f, "Float64", schema::kCameraFovY, 1, 1, [&](size_t, int) { return cam->fovyDeg; });
     o.f << "    </FieldData>\n";
   }
   o.f << "    <Piece NumberOfPoints=\"" << npts << "\" NumberOfPolys=\"" << el.size() << "\">\n"
       << "      <Points>\n";
+  ArrayOut a{o.f, binary, {}};
   std::vector<const Vec3*> pts;
   pts.reserve(npts);
   for (const auto& e : el)
     for (int k = 0; k < e.poly.n; ++k) pts.push_back(&e.poly.v[k]);
-  array(o.f, "Float64", "Points", 3, pts.size(), [&](size_t i, int c) { return (*pts[i])[c]; });
+  a.add<double>("Points", 3, pts.size(), [&](size_t i, int c) { return (*pts[i])[c]; });
   o.f << "      </Points>\n      <Polys>\n";
-  array(o.f, "Int64", "connectivity", 1, npts, [&](size_t i, int) { return double(i); });
+  a.add<int64_t>("connectivity", 1, npts, [](size_t i, int) { return int64_t(i); });
   std::vector<int64_t> offs;
   int64_t acc = 0;
   for (const auto& e : el) offs.push_back(acc += e.poly.n);
-  array(o.f, "Int64", "offsets", 1, offs.size(), [&](size_t i, int) { return double(offs[i]); });
+  a.add<int64_t>("offsets", 1, offs.size(), [&](size_t i, int) { return offs[i]; });
   o.f << "      </Polys>\n      <CellData Scalars=\"" << schema::kRadiosity << "\" Normals=\"" << schema::kNormals
       << "\">\n";
   const size_t n = el.size();
-  array(o.f, "Int32", schema::kElementId, 1, n, [&](size_t i, int) { return double(i); });
-  array(o.f, "Int32", schema::kParent, 1, n, [&](size_t i, int) { return el[i].parent; });
-  array(o.f, "Int32", schema::kFirstChild, 1, n, [&](size_t i, int) { return el[i].firstChild; });
-  array(o.f, "Int32", schema::kLevel, 1, n, [&](size_t i, int) { return el[i].level; });
-  array(o.f, "Int32", schema::kPatchId, 1, n, [&](size_t i, int) { return el[i].patch; });
-  array(o.f, "Int32", schema::kSourceFace, 1, n, [&](size_t i, int) { return s.patchSourceFace(el[i].patch); });
-  array(o.f, "Float64", schema::kNormals, 3, n, [&](size_t i, int c) { return el[i].normal[c]; });
-  array(o.f, "Float64", schema::kArea, 1, n, [&](size_t i, int) { return el[i].area; });
-  array(o.f, "Float64", schema::kReflectance, 3, n, [&](size_t i, int c) { return el[i].rho[c]; });
-  array(o.f, "Float64", schema::kEmission, 3, n, [&](size_t i, int c) { return el[i].Le[c]; });
-  array(o.f, "Float64", schema::kRadiance, 3, n, [&](size_t i, int c) { return el[i].L[c]; });
-  array(o.f, "Float64", schema::kIrradiance, 3, n, [&](size_t i, int c) { return el[i].Lin[c]; });
-  array(o.f, "Float64", schema::kRadiosity, 3, n, [&](size_t i, int c) { return kPi * el[i].L[c]; });
-  if (s.clustered()) array(o.f, "Float64", schema::kExposure, 1, n, [&](size_t i, int) { return s.exposure(el[i].patch); });
-  o.f << "      </CellData>\n" << kFooter;
+  a.add<int32_t>(schema::kElementId, 1, n, [](size_t i, int) { return int32_t(i); });
+  a.add<int32_t>(schema::kParent, 1, n, [&](size_t i, int) { return el[i].parent; });
+  a.add<int32_t>(schema::kFirstChild, 1, n, [&](size_t i, int) { return el[i].firstChild; });
+  a.add<int32_t>(schema::kLevel, 1, n, [&](size_t i, int) { return el[i].level; });
+  a.add<int32_t>(schema::kPatchId, 1, n, [&](size_t i, int) { return el[i].patch; });
+  a.add<int32_t>(schema::kSourceFace, 1, n, [&](size_t i, int) { return s.patchSourceFace(el[i].patch); });
+  a.add<double>(schema::kNormals, 3, n, [&](size_t i, int c) { return el[i].normal[c]; });
+  a.add<double>(schema::kArea, 1, n, [&](size_t i, int) { return el[i].area; });
+  a.add<double>(schema::kReflectance, 3, n, [&](size_t i, int c) { return el[i].rho[c]; });
+  a.add<double>(schema::kEmission, 3, n, [&](size_t i, int c) { return el[i].Le[c]; });
+  a.add<double>(schema::kRadiance, 3, n, [&](size_t i, int c) { return el[i].L[c]; });
+  a.add<double>(schema::kIrradiance, 3, n, [&](size_t i, int c) { return el[i].Lin[c]; });
+  a.add<double>(schema::kRadiosity, 3, n, [&](size_t i, int c) { return kPi * el[i].L[c]; });
+  if (s.clustered()) a.add<double>(schema::kExposure, 1, n, [&](size_t i, int) { return s.exposure(el[i].patch); });
+  o.f << "      </CellData>\n";
+  a.close();
   o.done();
 }
 
-void writeLinks(const std::string& path, const RadiositySolution& s) {
+void writeLinks(const std::string& path, const RadiositySolution& s, bool binary) {
   const auto& ln = s.links();
   Out o(path);
-  o.f << kHeader << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size() << "\">\n"
-      << "      <Points>\n";
-  array(o.f, "Float64", "Points", 3, 2 * ln.size(), [&](size_t i, int c) {
+  o.f << vtkxml::kPolyDataHeader << "    <Piece NumberOfPoints=\"" << 2 * ln.size() << "\" NumberOfLines=\"" << ln.size()
+      << "\">\n      <Points>\n";
+  ArrayOut a{o.f, binary, {}};
+  // The endpoints are for drawing the links (the reader does not use them): single precision.
+  a.add<float>("Points", 3, 2 * ln.size(), [&](size_t i, int c) {
     const Link& l = ln[i / 2];
-    return (i % 2 == 0 ? s.sourceCentroid(l.receiver) : s.sourceCentroid(l.source))[c];
+    return float((i % 2 == 0 ? s.sourceCentroid(l.receiver) : s.sourceCentroid(l.source))[c]);
   });
   o.f << "      </Points>\n      <Lines>\n";
-  array(o.f, "Int64", "connectivity", 1, 2 * ln.size(), [&](size_t i, int) { return double(i); });
-  array(o.f, "Int64", "offsets", 1, ln.size(), [&](size_t i, int) { return double(2 * i + 2); });
+  if (2 * ln.size() <= size_t(INT32_MAX)) {
+    a.add<int32_t>("connectivity", 1, 2 * ln.size(), [](size_t i, int) { return int32_t(i); });
+    a.add<int32_t>("offsets", 1, ln.size(), [](size_t i, int) { return int32_t(2 * i + 2); });
+  } else {
+    a.add<int64_t>("connectivity", 1, 2 * ln.size(), [](size_t i, int) { return int64_t(i); });
+    a.add<int64_t>("offsets", 1, ln.size(), [](size_t i, int) { return int64_t(2 * i + 2); });
+  }
   o.f << "      </Lines>\n      <CellData>\n";
   const size_t m = ln.size();
-  array(o.f, "Float64", schema::kFormFactor, 1, m, [&](size_t i, int) { return ln[i].F; });
-  array(o.f, "Float32", schema::kFormFactorSpread, 1, m, [&](size_t i, int) { return ln[i].Fspread; });
-  array(o.f, "Float32", schema::kVisibility, 1, m, [&](size_t i, int) { return ln[i].vis; });
-  array(o.f, "UInt8", schema::kVisClass, 1, m, [&](size_t i, int) { return int(ln[i].cls); });
-  array(o.f, "UInt8", schema::kRays, 1, m, [&](size_t i, int) { return int(ln[i].rays); });
-  array(o.f, "Int32", schema::kReceiver, 1, m, [&](size_t i, int) { return ln[i].receiver; });
-  array(o.f, "Int32", schema::kSource, 1, m, [&](size_t i, int) { return ln[i].source; });
-  o.f << "      </CellData>\n" << kFooter;
+  a.add<double>(schema::kFormFactor, 1, m, [&](size_t i, int) { return ln[i].F; });
+  a.add<float>(schema::kFormFactorSpread, 1, m, [&](size_t i, int) { return ln[i].Fspread; });
+  a.add<float>(schema::kVisibility, 1, m, [&](size_t i, int) { return ln[i].vis; });
+  a.add<uint8_t>(schema::kVisClass, 1, m, [&](size_t i, int) { return uint8_t(ln[i].cls); });
+  a.add<uint8_t>(schema::kRays, 1, m, [&](size_t i, int) { return ln[i].rays; });
+  a.add<int32_t>(schema::kReceiver, 1, m, [&](size_t i, int) { return ln[i].receiver; });
+  a.add<int32_t>(schema::kSource, 1, m, [&](size_t i, int) { return ln[i].source; });
+  o.f << "      </CellData>\n";
+  a.close();
   o.done();
 }
 
@@ -141,72 +169,237 @@ bool integerType(const std::string& t) {
   return false;
 }
 
-// Every ascii DataArray of the file, by name (Points, connectivity, offsets and the cell data).
-std::map<std::string, ArrayData> readArrays(const std::string& path) {
-  const std::string text = slurp(path);
-  if (text.find("<VTKFile type=\"PolyData\"") == std::string::npos)
-    throw Error(path + ": not a VTK XML PolyData file");
-  std::map<std::string, ArrayData> out;
-  size_t pos = 0;
-  while ((pos = text.find("<DataArray", pos)) != std::string::npos) {
-    const size_t end = text.find('>', pos);
-    if (end == std::string::npos) throw Error(path + ": truncated DataArray tag");
-    const std::string tag = text.substr(pos, end - pos);
-    if (attribute(tag, "format") != "ascii")
-      throw Error(path + ": DataArray '" + attribute(tag, "Name") + "' is not ascii (only the files "
-                  "radgather writes can be read here; VTK reads the others)");
-    const size_t close = text.find("</DataArray>", end);
-    if (close == std::string::npos) throw Error(path + ": DataArray without its end tag");
-    ArrayData a;
-    const std::string name = attribute(tag, "Name");
-    const std::string what = path + ": DataArray " + detail::squote(name);
-    const std::string nc = attribute(tag, "NumberOfComponents");
-    a.comps = nc.empty() ? 1 : (nc.size() <= 2 && std::isdigit(static_cast<unsigned char>(nc[0]))) ? std::atoi(nc.c_str()) : 0;
-    a.type = attribute(tag, "type");
-    const bool wantInt = integral(name);
-    if (wantInt ? !integerType(a.type) : (a.type != "Float32" && a.type != "Float64"))
-      throw Error(what + " has type " + detail::squote(a.type) + "; radgather writes it as " +
-                  (wantInt ? "an integer type" : "Float32 or Float64"));
-    const char* p = text.c_str() + end + 1;
-    const char* q = text.c_str() + close;
-    while (p < q) {
-      if (std::isspace(static_cast<unsigned char>(*p))) {
-        ++p;
-        continue;
-      }
-      const char* t = p;
-      while (t < q && !std::isspace(static_cast<unsigned char>(*t))) ++t;
-      char* next = nullptr;
-      const double x = std::strtod(p, &next);  // stops at the token's end: a space or the end tag's '<'
-      if (next != t || !std::isfinite(x))
-        throw Error(what + " holds " + detail::squote(std::string_view(p, size_t(t - p))) + ", which is not a finite number");
-      if (wantInt && !(x == std::floor(x) && x >= -2147483648.0 && x <= 2147483647.0))
-        throw Error(what + " holds " + detail::squote(std::string_view(p, size_t(t - p))) + ", which is not an int32 integer");
-      a.v.push_back(x);
-      p = t;
-    }
-    if (a.comps < 1 || a.v.size() % size_t(a.comps) != 0)
-      throw Error(what + " has a partial tuple");
-    out[name] = std::move(a);
-    pos = close;
-  }
-  return out;
+size_t typeSize(const std::string& t) {
+  if (t == "Int8" || t == "UInt8") return 1;
+  if (t == "Int16" || t == "UInt16") return 2;
+  if (t == "Int32" || t == "UInt32" || t == "Float32") return 4;
+  if (t == "Int64" || t == "UInt64" || t == "Float64") return 8;
+  return 0;
 }
 
-// The array `name` with `comps` components; need() also checks its tuple count.
-const ArrayData& get(const std::map<std::string, ArrayData>& m, const std::string& path, const char* name,
-                     int comps) {
-  auto it = m.find(name);
-  if (it == m.end()) throw Error(path + ": no array '" + name + "'");
-  if (it->second.comps != comps) throw Error(path + ": array '" + std::string(name) + "' has the wrong size");
-  return it->second;
+// One value of type t at p (little-endian, as the file declares and the writer checks), as a double.
+double decode(const std::string& t, const unsigned char* p) {
+  auto get = [p](auto v) {
+    std::memcpy(&v, p, sizeof v);
+    return double(v);
+  };
+  if (t == "Float64") return get(double(0));
+  if (t == "Float32") return get(float(0));
+  if (t == "Int32") return get(int32_t(0));
+  if (t == "UInt8") return get(uint8_t(0));
+  if (t == "Int64") return get(int64_t(0));
+  if (t == "UInt32") return get(uint32_t(0));
+  if (t == "Int8") return get(int8_t(0));
+  if (t == "Int16") return get(int16_t(0));
+  if (t == "UInt16") return get(uint16_t(0));
+  return get(uint64_t(0));
 }
-const ArrayData& need(const std::map<std::string, ArrayData>& m, const std::string& path, const char* name,
-                      int comps, size_t n) {
-  const ArrayData& a = get(m, path, name, comps);
-  if (a.v.size() != size_t(comps) * n) throw Error(path + ": array '" + std::string(name) + "' has the wrong size");
-  return a;
-}
+
+// The DataArrays of one of our .vtp files, by name (Points, connectivity, offsets, the cell and
+// field data): inline ascii ones are parsed when the file is opened, those in the raw appended
+// block (what radgather writes) are read from the file when asked for, one at a time, so that a
+// links file of 17 M links never sits in memory whole.
+class ArrayFile {
+public:
+  explicit ArrayFile(const std::string& path) : path_(path), f_(detail::openForReading(path, "", "")) {
+    try {
+      open();
+    } catch (...) {
+      std::fclose(f_);
+      throw;
+    }
+  }
+  ~ArrayFile() { std::fclose(f_); }
+  ArrayFile(const ArrayFile&) = delete;
+  ArrayFile& operator=(const ArrayFile&) = delete;
+
+  bool has(const std::string& name) const { return arrays_.count(name) > 0; }
+  /// The array `name` with `comps` components.
+  const ArrayData& get(const char* name, int comps) {
+    auto it = arrays_.find(name);
+    if (it == arrays_.end()) throw Error(path_ + ": no array '" + name + "'");
+    Entry& e = it->second;
+    if (e.data.comps != comps) throw Error(path_ + ": array '" + std::string(name) + "' has the wrong size");
+    if (e.appended && !e.loaded) load(name, e);
+    return e.data;
+  }
+  /// get(), with its tuple count checked.
+  const ArrayData& need(const char* name, int comps, size_t n) {
+    const ArrayData& a = get(name, comps);
+    if (a.v.size() != size_t(comps) * n) throw Error(path_ + ": array '" + std::string(name) + "' has the wrong size");
+    return a;
+  }
+  /// Frees an appended array's values (read again if asked for again).
+  void drop(const char* name) {
+    auto it = arrays_.find(name);
+    if (it == arrays_.end() || !it->second.appended) return;
+    std::vector<double>().swap(it->second.data.v);
+    it->second.loaded = false;
+  }
+
+private:
+  struct Entry {
+    ArrayData data;
+    bool appended = false, loaded = false;
+    uint64_t offset = 0;
+  };
+
+  void open() {
+    // The XML up to the appended block's '_' (or all of an ascii file).
+    std::string text;
+    char buf[1 << 16];
+    size_t got;
+    size_t block = std::string::npos, underscore = std::string::npos;
+    while ((got = std::fread(buf, 1, sizeof buf, f_)) > 0) {
+      const size_t from = text.size() > 16 ? text.size() - 16 : 0;
+      text.append(buf, got);
+      if (block == std::string::npos) block = text.find("<AppendedData", from);
+      if (block != std::string::npos) {
+        underscore = text.find('_', block);
+        if (underscore != std::string::npos) break;
+      }
+    }
+    if (std::ferror(f_)) throw Error("cannot read '" + path_ + "'", ErrorKind::IO);
+    if (text.find("<VTKFile type=\"PolyData\"") == std::string::npos)
+      throw Error(path_ + ": not a VTK XML PolyData file");
+    if (block != std::string::npos) {
+      if (underscore == std::string::npos) throw Error(path_ + ": truncated: its appended data block has no start");
+      const size_t tagEnd = text.find('>', block);
+      if (tagEnd == std::string::npos || tagEnd > underscore || attribute(text.substr(block, tagEnd - block), "encoding") != "raw")
+        throw Error(path_ + ": the appended data is not raw (only the files radgather writes can be read here; VTK reads the others)");
+      const size_t head = text.find("<VTKFile");
+      const std::string vtk = text.substr(head, text.find('>', head) - head);
+      if (attribute(vtk, "header_type") != "UInt64" || attribute(vtk, "byte_order") != "LittleEndian")
+        throw Error(path_ + ": appended data that is not little-endian with UInt64 sizes (radgather writes those)");
+      dataStart_ = uint64_t(underscore) + 1;
+      if (std::fseek(f_, 0, SEEK_END) != 0) throw Error("cannot read '" + path_ + "'", ErrorKind::IO);
+      const long size = std::ftell(f_);
+      if (size < 0) throw Error("cannot read '" + path_ + "'", ErrorKind::IO);
+      fileSize_ = uint64_t(size);
+      text.resize(block);
+    }
+    parseTags(text);
+    // Every appended array within the file, the ones the reader does not use too: a file cut
+    // short is an error even where it only loses the derived arrays.
+    for (auto& [name, e] : arrays_)
+      if (e.appended) extent(name, e);
+  }
+
+  // The byte count of an appended array, checked against the file; leaves the file at its values.
+  uint64_t extent(const std::string& name, const Entry& e) {
+    const std::string what = path_ + ": DataArray " + detail::squote(name);
+    uint64_t bytes = 0;
+    const uint64_t at = dataStart_ + e.offset;
+    if (e.offset > fileSize_ || at + sizeof bytes > fileSize_ || std::fseek(f_, long(at), SEEK_SET) != 0 ||
+        std::fread(&bytes, sizeof bytes, 1, f_) != 1)
+      throw Error(what + ": its data lies past the end of the file (truncated?)");
+    if (bytes > fileSize_ - at - sizeof bytes) throw Error(what + ": its data runs past the end of the file (truncated?)");
+    const size_t size = typeSize(e.data.type);
+    if (size == 0 || bytes % (size * size_t(e.data.comps)) != 0) throw Error(what + " has a partial tuple");
+    return bytes;
+  }
+
+  void parseTags(const std::string& text) {
+    size_t pos = 0;
+    while ((pos = text.find("<DataArray", pos)) != std::string::npos) {
+      const size_t end = text.find('>', pos);
+      if (end == std::string::npos) throw Error(path_ + ": truncated DataArray tag");
+      const std::string tag = text.substr(pos, end - pos);
+      Entry e;
+      ArrayData& a = e.data;
+      const std::string name = attribute(tag, "Name");
+      const std::string what = path_ + ": DataArray " + detail::squote(name);
+      const std::string nc = attribute(tag, "NumberOfComponents");
+      a.comps = nc.empty() ? 1 : (nc.size() <= 2 && std::isdigit(static_cast<unsigned char>(nc[0]))) ? std::atoi(nc.c_str()) : 0;
+      a.type = attribute(tag, "type");
+      const bool wantInt = integral(name);
+      if (wantInt ? !integerType(a.type) : (a.type != "Float32" && a.type != "Float64"))
+        throw Error(what + " has type " + detail::squote(a.type) + "; radgather writes it as " +
+                    (wantInt ? "an integer type" : "Float32 or Float64"));
+      if (a.comps < 1) throw Error(what + " has a partial tuple");
+      const std::string format = attribute(tag, "format");
+      if (format == "appended" && dataStart_ > 0) {
+        const std::string off = attribute(tag, "offset");
+        if (off.empty() || off.size() > 19 || off.find_first_not_of("0123456789") != std::string::npos)
+          throw Error(what + " has no valid offset");
+        e.appended = true;
+        e.offset = std::stoull(off);
+        arrays_[name] = std::move(e);
+        pos = end;
+        continue;
+      }
+      if (format != "ascii")
+        throw Error(what + " is neither ascii nor in a raw appended block (only the files radgather writes can be "
+                    "read here; VTK reads the others)");
+      const size_t close = text.find("</DataArray>", end);
+      if (close == std::string::npos) throw Error(path_ + ": DataArray without its end tag");
+      const char* p = text.c_str() + end + 1;
+      const char* q = text.c_str() + close;
+      while (p < q) {
+        if (std::isspace(static_cast<unsigned char>(*p))) {
+          ++p;
+          continue;
+        }
+        const char* t = p;
+        while (t < q && !std::isspace(static_cast<unsigned char>(*t))) ++t;
+        char* next = nullptr;
+        const double x = std::strtod(p, &next);  // stops at the token's end: a space or the end tag's '<'
+        if (next != t || !std::isfinite(x))
+          throw Error(what + " holds " + detail::squote(std::string_view(p, size_t(t - p))) + ", which is not a finite number");
+        checkInteger(what, wantInt, x, std::string_view(p, size_t(t - p)));
+        a.v.push_back(x);
+        p = t;
+      }
+      if (a.v.size() % size_t(a.comps) != 0) throw Error(what + " has a partial tuple");
+      arrays_[name] = std::move(e);
+      pos = close;
+    }
+  }
+
+  static void checkInteger(const std::string& what, bool wantInt, double x, std::string_view token) {
+    if (wantInt && !(x == std::floor(x) && x >= -2147483648.0 && x <= 2147483647.0))
+      throw Error(what + " holds " + detail::squote(token) + ", which is not an int32 integer");
+  }
+
+  void load(const std::string& name, Entry& e) {
+    ArrayData& a = e.data;
+    const std::string what = path_ + ": DataArray " + detail::squote(name);
+    const size_t size = typeSize(a.type);
+    const uint64_t bytes = extent(name, e);
+    const bool wantInt = integral(name);
+    const size_t count = size_t(bytes / size);
+    a.v.clear();
+    a.v.reserve(count);
+    std::vector<unsigned char> buf(size_t(1) << 16);
+    size_t done = 0;
+    while (done < count) {
+      const size_t chunk = std::min(count - done, buf.size() / size);
+      if (std::fread(buf.data(), size, chunk, f_) != chunk) throw Error("cannot read '" + path_ + "'", ErrorKind::IO);
+      for (size_t k = 0; k < chunk; ++k) {
+        const double x = decode(a.type, buf.data() + k * size);
+        if (!std::isfinite(x)) {
+          char tok[40];
+          std::snprintf(tok, sizeof tok, "%g", x);
+          throw Error(what + " holds " + detail::squote(tok) + " (value " + std::to_string(done + k) +
+                      "), which is not a finite number");
+        }
+        if (wantInt && !(x >= -2147483648.0 && x <= 2147483647.0)) {
+          char tok[40];
+          std::snprintf(tok, sizeof tok, "%.17g", x);
+          checkInteger(what, true, x, tok);
+        }
+        a.v.push_back(x);
+      }
+      done += chunk;
+    }
+    e.loaded = true;
+  }
+
+  std::string path_;
+  std::FILE* f_;
+  uint64_t dataStart_ = 0, fileSize_ = 0;
+  std::map<std::string, Entry> arrays_;
+};
 
 // Value i of an integer array (stored as doubles): it must be an integer in [lo, hi].
 long long integer(const std::string& path, const char* name, const std::vector<double>& v, size_t i,
@@ -226,13 +419,15 @@ int intValue(const std::string& path, const char* name, const std::vector<double
 
 } // namespace
 
-void writeSolution(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& camera) {
+void writeSolution(const std::string& path, const RadiositySolution& s, const std::optional<Camera>& camera,
+                   SolutionFormat format) {
+  const bool binary = format == SolutionFormat::Binary;
   const fs::path p(path);
   const std::string stem = p.stem().string();
   const fs::path dir = p.parent_path();
   const std::string h = stem + schema::kHierarchyFileSuffix, l = stem + schema::kLinksFileSuffix;
-  writeHierarchy((dir / h).string(), s, camera);
-  writeLinks((dir / l).string(), s);
+  writeHierarchy((dir / h).string(), s, camera, binary);
+  writeLinks((dir / l).string(), s, binary);
   Out o(path);
   o.f << "<?xml version=\"1.0\"?>\n"
          "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
@@ -278,22 +473,22 @@ LoadedSolution readSolution(const std::string& path) {
     return (fs::path(path).parent_path() / f).string();
   };
   const std::string hp = fileOf(schema::kHierarchyBlock), lp = fileOf(schema::kLinksBlock);
-  const auto H = readArrays(hp);
-  const ArrayData& off = get(H, hp, "offsets", 1);
+  ArrayFile H(hp);
+  const ArrayData& off = H.get("offsets", 1);
   const size_t n = off.v.size();
-  const ArrayData& pts = get(H, hp, "Points", 3);
-  const ArrayData& conn = get(H, hp, "connectivity", 1);
-  const auto& par = need(H, hp, schema::kParent, 1, n).v;
-  const auto& fc = need(H, hp, schema::kFirstChild, 1, n).v;
-  const auto& lev = need(H, hp, schema::kLevel, 1, n).v;
-  const auto& pid = need(H, hp, schema::kPatchId, 1, n).v;
-  const auto& sf = need(H, hp, schema::kSourceFace, 1, n).v;
-  const auto& nrm = need(H, hp, schema::kNormals, 3, n).v;
-  const auto& area = need(H, hp, schema::kArea, 1, n).v;
-  const auto& rho = need(H, hp, schema::kReflectance, 3, n).v;
-  const auto& le = need(H, hp, schema::kEmission, 3, n).v;
-  const auto& L = need(H, hp, schema::kRadiance, 3, n).v;
-  const auto& Lin = need(H, hp, schema::kIrradiance, 3, n).v;
+  const ArrayData& pts = H.get("Points", 3);
+  const ArrayData& conn = H.get("connectivity", 1);
+  const auto& par = H.need(schema::kParent, 1, n).v;
+  const auto& fc = H.need(schema::kFirstChild, 1, n).v;
+  const auto& lev = H.need(schema::kLevel, 1, n).v;
+  const auto& pid = H.need(schema::kPatchId, 1, n).v;
+  const auto& sf = H.need(schema::kSourceFace, 1, n).v;
+  const auto& nrm = H.need(schema::kNormals, 3, n).v;
+  const auto& area = H.need(schema::kArea, 1, n).v;
+  const auto& rho = H.need(schema::kReflectance, 3, n).v;
+  const auto& le = H.need(schema::kEmission, 3, n).v;
+  const auto& L = H.need(schema::kRadiance, 3, n).v;
+  const auto& Lin = H.need(schema::kIrradiance, 3, n).v;
   std::vector<Element> el(n);
   std::vector<int> sourceFace(n);
   size_t start = 0;
@@ -323,43 +518,42 @@ LoadedSolution readSolution(const std::string& path) {
     }
     sourceFace[i] = intValue(hp, schema::kSourceFace, sf, i);
   }
-  const auto K = readArrays(lp);
-  const size_t m = get(K, lp, schema::kFormFactor, 1).v.size();
-  const auto& F = need(K, lp, schema::kFormFactor, 1, m).v;
-  const auto& spread = need(K, lp, schema::kFormFactorSpread, 1, m).v;
-  const auto& vis = need(K, lp, schema::kVisibility, 1, m).v;
-  const auto& cls = need(K, lp, schema::kVisClass, 1, m).v;
-  const auto& rays = need(K, lp, schema::kRays, 1, m).v;
-  const auto& rec = need(K, lp, schema::kReceiver, 1, m).v;
-  const auto& src = need(K, lp, schema::kSource, 1, m).v;
+  // The links one array at a time: a solution of 17 M links holds each as 8-byte values while
+  // it is copied into the links, and only one at a time.
+  ArrayFile K(lp);
+  const size_t m = K.get(schema::kFormFactor, 1).v.size();
   std::vector<Link> links(m);
-  for (size_t i = 0; i < m; ++i) {
-    Link& l = links[i];
-    l.receiver = intValue(lp, schema::kReceiver, rec, i);
-    l.source = intValue(lp, schema::kSource, src, i);
-    l.F = F[i];
-    l.Fspread = float(spread[i]);
-    l.vis = float(vis[i]);
-    if (!(cls[i] >= 0 && cls[i] <= 2)) throw Error(lp + ": link " + std::to_string(i) + " has a bad VisClass");
-    l.cls = VisClass(int(cls[i]));
-    l.rays = uint8_t(integer(lp, schema::kRays, rays, i, 0, 255));
-  }
+  auto fill = [&](const char* name, auto set) {
+    const auto& v = K.need(name, 1, m).v;
+    for (size_t i = 0; i < m; ++i) set(links[i], v, i);
+    K.drop(name);
+  };
+  fill(schema::kReceiver, [&](Link& l, const std::vector<double>& v, size_t i) { l.receiver = intValue(lp, schema::kReceiver, v, i); });
+  fill(schema::kSource, [&](Link& l, const std::vector<double>& v, size_t i) { l.source = intValue(lp, schema::kSource, v, i); });
+  fill(schema::kFormFactor, [](Link& l, const std::vector<double>& v, size_t i) { l.F = v[i]; });
+  fill(schema::kFormFactorSpread, [](Link& l, const std::vector<double>& v, size_t i) { l.Fspread = float(v[i]); });
+  fill(schema::kVisibility, [](Link& l, const std::vector<double>& v, size_t i) { l.vis = float(v[i]); });
+  fill(schema::kVisClass, [&](Link& l, const std::vector<double>& v, size_t i) {
+    if (!(v[i] >= 0 && v[i] <= 2)) throw Error(lp + ": link " + std::to_string(i) + " has a bad VisClass");
+    l.cls = VisClass(int(v[i]));
+  });
+  fill(schema::kRays, [&](Link& l, const std::vector<double>& v, size_t i) { l.rays = uint8_t(integer(lp, schema::kRays, v, i, 0, 255)); });
   LoadedSolution out;
-  if (H.count(schema::kCameraEye) && H.count(schema::kCameraTarget) && H.count(schema::kCameraUp) && H.count(schema::kCameraFovY)) {
-    const auto& e = need(H, hp, schema::kCameraEye, 3, 1).v;
-    const auto& t = need(H, hp, schema::kCameraTarget, 3, 1).v;
-    const auto& u = need(H, hp, schema::kCameraUp, 3, 1).v;
+  if (H.has(schema::kCameraEye) && H.has(schema::kCameraTarget) && H.has(schema::kCameraUp) && H.has(schema::kCameraFovY)) {
+    const auto& e = H.need(schema::kCameraEye, 3, 1).v;
+    const auto& t = H.need(schema::kCameraTarget, 3, 1).v;
+    const auto& u = H.need(schema::kCameraUp, 3, 1).v;
     Camera c;
     c.eye = Vec3(e[0], e[1], e[2]);
     c.target = Vec3(t[0], t[1], t[2]);
     c.up = Vec3(u[0], u[1], u[2]);
-    c.fovyDeg = need(H, hp, schema::kCameraFovY, 1, 1).v[0];
+    c.fovyDeg = H.need(schema::kCameraFovY, 1, 1).v[0];
     out.camera = c;
   }
   out.mesh = std::make_unique<PatchMesh>(meshOfElements(el, sourceFace));
   std::vector<double> exposure;
-  if (H.count(schema::kExposure)) {
-    const auto& ex = need(H, hp, schema::kExposure, 1, n).v;
+  if (H.has(schema::kExposure)) {
+    const auto& ex = H.need(schema::kExposure, 1, n).v;
     for (size_t i = 0; i < n; ++i)
       if (el[i].parent < 0) exposure.push_back(ex[i]);
   }

@@ -10,8 +10,12 @@
 //                         Receiver, Source
 // and, with a camera, field data CameraEye, CameraTarget, CameraUp, CameraFovY in the hierarchy
 // (as vtkRGSceneReader's output). These are the arrays of vtkRGRadiosity's output ports 2 and 1, so ParaView and vtkRGGather
-// read the files too. Numbers are written with 17 significant digits (9 for floats): a solution
-// read back is bit for bit the one written, and so is its gathered image.
+// read the files too. The values go in each file's raw appended block (VTK's format="appended",
+// encoding="raw": binary, little-endian, each array after a UInt64 byte count), which VTK and
+// ParaView read as any .vtp; SolutionFormat::Ascii writes them inline with 17 significant digits
+// instead. Either way a solution read back is bit for bit the one written, and so is its gathered
+// image (the links' endpoints, for drawing only, are single precision). The reader takes both, and
+// reads a binary links file one array at a time.
 #include "radiosity/Solution.h"
 #include "scene/Scene.h"
 #include <optional>
@@ -20,9 +24,11 @@
 
 namespace rg {
 
+enum class SolutionFormat { Binary, Ascii };
+
 /// Writes path (.vtm) and its two .vtp files. Throws rg::Error (I/O) if they cannot be written.
 void writeSolution(const std::string& path, const RadiositySolution& solution,
-                   const std::optional<Camera>& camera = std::nullopt);
+                   const std::optional<Camera>& camera = std::nullopt, SolutionFormat format = SolutionFormat::Binary);
 
 /// A solution read back, with the patch mesh it refers to (patches: the level-0 elements,
 /// materials interned from their reflectance and emission).

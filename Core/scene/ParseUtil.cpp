@@ -59,8 +59,7 @@ std::string fmt(const Vec3& v) { return "(" + fmt(v.x) + ", " + fmt(v.y) + ", " 
 
 bool isFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-/// Read a whole file. `context` prefixes the message (e.g. "scene.obj:3: ").
-std::string readFile(const std::string& path, const std::string& context, const std::string& what) {
+std::FILE* openForReading(const std::string& path, const std::string& context, const std::string& what) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw Error(context + "cannot open " + what + squotePath(path) + ": is a directory", ErrorKind::IO);
@@ -75,6 +74,12 @@ std::string readFile(const std::string& path, const std::string& context, const 
     throw Error(context + "cannot open " + what + squotePath(path) + ": " +
                 (e ? std::strerror(e) : "unknown error"), ErrorKind::IO);
   }
+  return f;
+}
+
+/// Read a whole file. `context` prefixes the message (e.g. "scene.obj:3: ").
+std::string readFile(const std::string& path, const std::string& context, const std::string& what) {
+  std::FILE* f = openForReading(path, context, what);
   std::string text;
   char buf[1 << 16];
   size_t n;

@@ -7,6 +7,7 @@
 
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,9 @@ inline double maxAbs(const Vec3& v) {
 /// Read a whole file. `context` prefixes the message (e.g. "scene.obj:3: "), `what` names the
 /// file's role ("material library "). Throws rg::Error (IO).
 std::string readFile(const std::string& path, const std::string& context, const std::string& what);
+/// readFile's checks (a directory, a device or a pipe, a file that will not open: I/O errors)
+/// and the open file, for a reader that reads it in pieces. The caller closes it.
+std::FILE* openForReading(const std::string& path, const std::string& context, const std::string& what);
 
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 

@@ -99,6 +99,7 @@ INSTANTIATE_TEST_SUITE_P(Inputs, FuzzRegressions, ::testing::ValuesIn(kRegressio
 TEST(FuzzSeeds, Load) {
   rgtest::ScopedTempDir dir;
   EXPECT_NO_THROW(load("solution", "two_quads.vtm", dir.path()));
+  EXPECT_NO_THROW(load("solution", "two_quads_binary.vtm", dir.path()));
   EXPECT_NO_THROW(load("exr", "4x3_zip.exr", dir.path()));
   EXPECT_NO_THROW(load("obj", "cornell_box.obj", dir.path()));
   EXPECT_NO_THROW(load("mgf", "include_top.mgf", dir.path()));

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
+#include <cstring>
 #include <sstream>
 
 using namespace rg;
@@ -36,6 +38,7 @@ std::string replaceAfter(std::string s, const std::string& anchor, const std::st
 
 class SolutionFileErrors : public ::testing::Test {
 protected:
+  virtual SolutionFormat format() const { return SolutionFormat::Ascii; }
   void SetUp() override {
     Scene s;
     const int w = addMaterial(s, RGB(0.5), RGB(0.0)), lamp = addMaterial(s, RGB(0.5), RGB(1.0));
@@ -46,7 +49,7 @@ protected:
     o.eps = 1e-2;
     RadiositySolver solver(mesh_, o);
     solver.solve();
-    writeSolution(dir_.path() + "/good.vtm", solver.solution());
+    writeSolution(dir_.path() + "/good.vtm", solver.solution(), std::nullopt, format());
     hierarchy_ = slurp(dir_.path() + "/good_hierarchy.vtp");
     links_ = slurp(dir_.path() + "/good_links.vtp");
   }
@@ -75,6 +78,20 @@ protected:
 };
 
 #define EXPECT_CONTAINS(hay, needle) EXPECT_NE((hay).find(needle), std::string::npos) << (hay)
+
+// The same, written as radgather writes by default: the values in a raw appended block.
+class BinarySolutionFileErrors : public SolutionFileErrors {
+protected:
+  SolutionFormat format() const override { return SolutionFormat::Binary; }
+  // Where array `name`'s values start in `text` (after its UInt64 byte count).
+  static size_t valuesOf(const std::string& text, const std::string& name) {
+    const size_t tag = text.find("Name=\"" + name + "\"");
+    EXPECT_NE(tag, std::string::npos) << name;
+    const size_t o = text.find("offset=\"", tag) + 8;
+    const size_t data = text.find('_', text.find("<AppendedData")) + 1;
+    return data + std::stoull(text.substr(o, text.find('"', o) - o)) + 8;
+  }
+};
 
 }  // namespace
 
@@ -151,4 +168,48 @@ TEST_F(SolutionFileErrors, MissingOrWrongSizedArrays) {
     EXPECT_CONTAINS(std::string(err.what()), "gone.vtp");
     EXPECT_EQ(err.kind(), ErrorKind::IO);
   }
+}
+
+TEST_F(BinarySolutionFileErrors, TheGoodFileReadsAndIsBinary) {
+  EXPECT_EQ(readBack("copy", hierarchy_, links_), "");
+  EXPECT_CONTAINS(links_, "format=\"appended\"");
+  EXPECT_CONTAINS(links_, "<AppendedData encoding=\"raw\">");
+}
+
+TEST_F(BinarySolutionFileErrors, TruncatedOrPastTheEnd) {
+  EXPECT_CONTAINS(readBack("cut", hierarchy_, links_.substr(0, links_.size() * 2 / 3)), "cut_links.vtp");
+  EXPECT_CONTAINS(readBack("cut2", hierarchy_.substr(0, hierarchy_.size() - 200), links_), "past the end of the file");
+  EXPECT_CONTAINS(readBack("head", hierarchy_.substr(0, hierarchy_.find("<AppendedData") + 20), links_), "truncated");
+  // An offset beyond the file, and one whose byte count claims more than is left.
+  std::string far = links_;
+  const size_t o = far.find("offset=\"", far.find("Name=\"Source\"")) + 8;
+  far.replace(o, far.find('"', o) - o, "99999999999");
+  EXPECT_CONTAINS(readBack("far", hierarchy_, far), "'Source': its data lies past the end of the file");
+  std::string big = links_;
+  const size_t count = valuesOf(big, "Receiver") - 8;
+  const uint64_t huge = uint64_t(1) << 40;
+  big.replace(count, 8, reinterpret_cast<const char*>(&huge), 8);
+  EXPECT_CONTAINS(readBack("big", hierarchy_, big), "'Receiver': its data runs past the end of the file");
+}
+
+TEST_F(BinarySolutionFileErrors, BadValuesAndEncodings) {
+  std::string nan = hierarchy_;
+  const double q = std::numeric_limits<double>::quiet_NaN();
+  nan.replace(valuesOf(nan, "Area"), 8, reinterpret_cast<const char*>(&q), 8);
+  EXPECT_CONTAINS(readBack("nan", nan, links_), "'Area' holds 'nan' (value 0), which is not a finite number");
+  std::string neg = links_;
+  const int32_t bad = -7;
+  neg.replace(valuesOf(neg, "Source"), 4, reinterpret_cast<const char*>(&bad), 4);
+  EXPECT_NE(readBack("neg", hierarchy_, neg), "");
+  EXPECT_CONTAINS(readBack("b64", hierarchy_, replaceAfter(links_, "<AppendedData", "raw", "base64")), "not raw");
+  EXPECT_CONTAINS(readBack("big-endian", hierarchy_, replaceAfter(links_, "", "LittleEndian", "BigEndian")),
+                  "little-endian");
+  // A partial tuple: the byte count of the 3-component normals one value short.
+  std::string part = hierarchy_;
+  const size_t count = valuesOf(part, "Normals") - 8;
+  uint64_t bytes;
+  std::memcpy(&bytes, part.data() + count, 8);
+  bytes -= 8;
+  part.replace(count, 8, reinterpret_cast<const char*>(&bytes), 8);
+  EXPECT_CONTAINS(readBack("part", part, links_), "'Normals' has a partial tuple");
 }
