@@ -12,7 +12,9 @@
 #   --scene NAME|FILE   hospital (default), cube, corridor, examp1, floor_gloss, soda, office1,
 #                       office2, office3, classroom, or an .mgf path.  `hospital` resolves to the
 #                       top-level file of etc/hospital (the one no other file includes and whose
-#                       include closure is largest: hosp.mgf).
+#                       include closure is largest: hosp.mgf), or to the file it includes that
+#                       already has all its other includes (structure.mgf: hosp.mgf repeats its
+#                       objects, which rpk would solve twice and RadGather drops).
 #   --fallback NAME     scene used when RadGather's MGF reader rejects --scene (default: office3,
 #                       the largest RenderPark MGF scene both programs read, see below)
 #   --out DIR           output directory (default: out/rpk); report in DIR/report.md
@@ -140,6 +142,16 @@ def closure(f, seen):
     return seen
 roots = [f for f in files if f not in included]
 best = max(roots, key=lambda f: (len(closure(f, set())), os.path.getsize(os.path.join(d, f))), default=None)
+# hosp.mgf includes structure.mgf and then again every object structure.mgf already includes, so
+# half its faces are copies (RadGather drops them, rpk does not): compare on the included file
+# that has all the top file's other includes, the same scene without its copies.
+if best:
+    for g in sorted(inc[best]):
+        if (inc[best] - {g}) <= inc.get(g, set()):
+            print("[rpk-compare] %s repeats every include of %s: using %s (the scene without its copies)"
+                  % (best, g, g), file=sys.stderr)
+            best = g
+            break
 if best: print(os.path.join(d, best))
 PY
 )";;
