@@ -118,7 +118,9 @@ int main(int argc, char* argv[])
   win->Render();
 
   const int result = vtkRegressionTestImage(win);
+  // Flushed now: ctest looks for this line, and a crash after it (LeakSanitizer's tracer died
+  // with signal 11 at exit once, under load, in the ASan build) would lose a buffered stdout.
   std::cout << "vtkRegressionTestImage: " << (result == vtkTesting::PASSED ? "passed" : "failed")
-            << (dropBlue ? " (blue dropped)" : "") << "\n";
+            << (dropBlue ? " (blue dropped)" : "") << std::endl;
   return result == vtkTesting::PASSED ? 0 : 1;
 }
