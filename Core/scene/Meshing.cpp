@@ -137,6 +137,7 @@ public:
   Mesher(const Scene& s, const MeshOptions& o) : scene_(s), opt_(o) {
     Bounds b = s.bounds();
     scale_ = std::max(b.diagonal(), 1e-300);
+    lo_ = b.lo;
     if (opt_.contactGap > 0 && std::isfinite(scale_) && std::isfinite(b.maxAbs())) {
       grid_ = std::make_unique<EdgeGrid>(s, b);
       faceNormal_.resize(s.faces.size(), Vec3(0.0));
@@ -170,6 +171,7 @@ private:
   PatchMesh out_;
   std::unique_ptr<EdgeGrid> grid_;
   std::map<std::vector<int64_t>, int> seenFaces_;
+  Vec3 lo_{0.0};
   std::vector<Vec3> faceNormal_;  ///< per input face, for the contact query (0 if degenerate)
 
   // The contact segments of face fi (plane through c with normal n, frame t, b; its projection
@@ -249,8 +251,10 @@ private:
     const double q = 1e-9 * scale_;
     std::vector<int64_t> key;
     key.reserve(3 * p.size());
+    // From the box's corner, so that the grid index stays below 1e9 times the box however far
+    // the scene lies from the origin.
     for (const Vec3& v : p)
-      for (int c = 0; c < 3; ++c) key.push_back(std::llround(v[c] / q));
+      for (int c = 0; c < 3; ++c) key.push_back(std::llround((v[c] - lo_[c]) / q));
     // Rotate to start at the smallest vertex, so that any starting vertex gives the same key.
     const size_t n = p.size();
     size_t best = 0;

@@ -100,6 +100,12 @@ TEST(Meshing, RepeatedFacesAreDroppedAndCounted) {
   ASSERT_EQ(m.patches.size(), 7u);
   EXPECT_EQ(m.patches.back().sourceFace, 12);
   EXPECT_LT(glm::dot(m.patches.back().normal, m.patches[0].normal), -0.999);
+  // A millimetre box 1e10 from the origin: the comparison grid (1e-9 of the diagonal) counts
+  // from the box's corner, so no index overflows and no two distinct faces share a key (counted
+  // from the origin, every index overflowed to the same value and five of the six faces went).
+  const PatchMesh far = meshScene(uniformBox(0.5, 1.0, 1e-3, Vec3(1e10, -1e10, 1e10)));
+  EXPECT_EQ(far.report.droppedDuplicate, 0);
+  EXPECT_EQ(far.patches.size(), 6u);
 }
 
 TEST(Meshing, SelfIntersectingFaceIsDropped) {
