@@ -13,6 +13,15 @@ set_tests_properties(Filters.RenderingDropBlueFails PROPERTIES
   PASS_REGULAR_EXPRESSION "vtkRegressionTestImage: failed \\(blue dropped\\)")
 set_tests_properties(Filters.Rendering Filters.RenderingDropBlueFails PROPERTIES TIMEOUT 120
   LABELS "${rg_labels}")
+if(RADGATHER_SANITIZE)
+  # No leak check for the two image tests under scripts/sanitize.sh: LeakSanitizer's tracer died
+  # with signal 11 at exit with Mesa's render threads running ("LeakSanitizer has encountered a
+  # fatal error"), in two fresh-clone runs of scripts/test.sh in a row (once in each test; reruns
+  # passed). AddressSanitizer still checks every access; the filters' leak check is
+  # Filters.Pipeline, which renders nothing. (A later option wins in ASAN_OPTIONS.)
+  set_tests_properties(Filters.Rendering Filters.RenderingDropBlueFails PROPERTIES
+    ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
+endif()
 
 # ---- C++: the pipeline without rendering and each filter's bad input (the filters' leak check
 # under scripts/sanitize.sh) ----
