@@ -177,22 +177,26 @@ size_t typeSize(const std::string& t) {
   return 0;
 }
 
-// One value of type t at p (little-endian, as the file declares and the writer checks), as a double.
-double decode(const std::string& t, const unsigned char* p) {
-  auto get = [p](auto v) {
-    std::memcpy(&v, p, sizeof v);
-    return double(v);
-  };
-  if (t == "Float64") return get(double(0));
-  if (t == "Float32") return get(float(0));
-  if (t == "Int32") return get(int32_t(0));
-  if (t == "UInt8") return get(uint8_t(0));
-  if (t == "Int64") return get(int64_t(0));
-  if (t == "UInt32") return get(uint32_t(0));
-  if (t == "Int8") return get(int8_t(0));
-  if (t == "Int16") return get(int16_t(0));
-  if (t == "UInt16") return get(uint16_t(0));
-  return get(uint64_t(0));
+// The reader of one value of type t (little-endian, as the file declares and the writer
+// checks), as a double: chosen once per array, not per value.
+using Decoder = double (*)(const unsigned char*);
+template <class T>
+double decodeAs(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return double(v);
+}
+Decoder decoderFor(const std::string& t) {
+  if (t == "Float64") return decodeAs<double>;
+  if (t == "Float32") return decodeAs<float>;
+  if (t == "Int32") return decodeAs<int32_t>;
+  if (t == "UInt8") return decodeAs<uint8_t>;
+  if (t == "Int64") return decodeAs<int64_t>;
+  if (t == "UInt32") return decodeAs<uint32_t>;
+  if (t == "Int8") return decodeAs<int8_t>;
+  if (t == "Int16") return decodeAs<int16_t>;
+  if (t == "UInt16") return decodeAs<uint16_t>;
+  return decodeAs<uint64_t>;
 }
 
 // The DataArrays of one of our .vtp files, by name (Points, connectivity, offsets, the cell and
@@ -367,6 +371,7 @@ private:
     const size_t size = typeSize(a.type);
     const uint64_t bytes = extent(name, e);
     const bool wantInt = integral(name);
+    const Decoder decode = decoderFor(a.type);
     const size_t count = size_t(bytes / size);
     a.v.clear();
     a.v.reserve(count);
@@ -376,7 +381,7 @@ private:
       const size_t chunk = std::min(count - done, buf.size() / size);
       if (std::fread(buf.data(), size, chunk, f_) != chunk) throw Error("cannot read '" + path_ + "'", ErrorKind::IO);
       for (size_t k = 0; k < chunk; ++k) {
-        const double x = decode(a.type, buf.data() + k * size);
+        const double x = decode(buf.data() + k * size);
         if (!std::isfinite(x)) {
           char tok[40];
           std::snprintf(tok, sizeof tok, "%g", x);

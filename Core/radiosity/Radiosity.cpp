@@ -629,15 +629,6 @@ void RadiositySolver::sweep() {
 // The tolerance of the solves between refinement passes (RadiositySolver::solve).
 constexpr double kSteerTolerance = 1e-3;
 
-// Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
-// coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
-// q -> rho_max in a closed scene. The last change alone says little when q is near 1 (with
-// rho = 0.999 a change of 1e-5 leaves an error of 1e-2), so:
-//  - the error left is estimated from the geometric tail, change / (1 - q), with q measured from
-//    the last two changes; the solve stops when that estimate is below the tolerance;
-//  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
-//    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
-//    a uniform furnace), and the sweeps go on from there.
 std::string RadiositySolver::divergenceMessage(double power, double most, int sweeps) const {
   // The leaf whose links gather the most: the sum of F vis over its own links and its
   // ancestors' (with the closure's scale on element sources), which is at most 1 for exact form
@@ -669,6 +660,15 @@ std::string RadiositySolver::divergenceMessage(double power, double most, int sw
   return msg;
 }
 
+// Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
+// coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
+// q -> rho_max in a closed scene. The last change alone says little when q is near 1 (with
+// rho = 0.999 a change of 1e-5 leaves an error of 1e-2), so:
+//  - the error left is estimated from the geometric tail, change / (1 - q), with q measured from
+//    the last two changes; the solve stops when that estimate is below the tolerance;
+//  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
+//    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
+//    a uniform furnace), and the sweeps go on from there.
 void RadiositySolver::solveSystem(double tol, bool last) {
   sol_.buildIndex();
   if (!last && steerClosure_ && closurePieces() > opt_.steerClosurePieces) {
@@ -719,9 +719,6 @@ void RadiositySolver::solveSystem(double tol, bool last) {
     stats_.lastRelChange = rel;
     if (!report(lastFraction_, "solve")) throw Error("radiosity: aborted", ErrorKind::Aborted);
     const double q = lastRel > 0 ? rel / lastRel : 0.0;
-    // From below, the changes shrink (q < 1) in any scene whose receivers gather less than all
-    // the light around them. Changes that keep growing mean some do not: a solve that goes on
-    // would end at 1e13 and beyond, so it stops here and names the receiver.
     // Light reflected at most rho_max per bounce gives a total power of at most
     // P_emitted / (1 - rho_max). Past ten times that the solve diverges (a receiver gathers more
     // than surrounds it: coincident surfaces), and going on would end in 1e13, then inf and NaN.
