@@ -53,8 +53,10 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
            o.minAreaRel);
   v.number(OptionInfo{"vis-rays", "VisRays", "shadow rays per link", 1, 255}, o.visRays);
   v.number(OptionInfo{"quad-order", "QuadOrder", "Gauss points per dimension for form factors (3 more, at most 8, for near pairs)", 1, 8}, o.quadOrder);
-  v.choice(OptionInfo{"oracle", "Oracle", "refinement oracle: bfa (F*B*A) or spread"}, o.oracle,
-           std::vector<std::pair<std::string, Oracle>>{{"bfa", Oracle::BFA}, {"spread", Oracle::Spread}});
+  v.choice(OptionInfo{"oracle", "Oracle", "refinement oracle: bfa (F*B*A), spread, or error (receiver reflectance x kernel variation)"},
+           o.oracle,
+           std::vector<std::pair<std::string, Oracle>>{
+               {"bfa", Oracle::BFA}, {"spread", Oracle::Spread}, {"error", Oracle::Error}});
   using Clustering = RadiosityOptions::Clustering;
   v.choice(OptionInfo{"clustering", "Clustering",
                       "links from clusters of patches (O(n log n) linking): off, on, auto (on from 1000 patches)"},

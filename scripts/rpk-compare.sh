@@ -22,6 +22,8 @@
 #   --iterations N      rpk Galerkin iterations (default 10, as in the issue)
 #   --rpk-eps E         rpk -gr-link-error-threshold (default: rpk's own default 1e-5)
 #   --rpk-min-area A    rpk -gr-min-elem-area        (default: rpk's own default 1e-6)
+#   --rg-oracle O       RadGather's --oracle (default error: rpk's criterion, the receiver's
+#                       reflectance times the kernel's variation; bfa is RadGather's default)
 #   --contact-gap G     RadGather's --contact-gap (default 0: the input faces as rpk meshes them;
 #                       RadGather's own default, 1e-3, cuts the outlines of resting objects into
 #                       the faces under them, which turns office3's 44 k faces into 171 k patches)
@@ -43,9 +45,10 @@
 #     patch's self-emitted power (max RGB component).  RadGather refines when
 #     pi * L * F * A_receiver  >  eps_rg * total emitted power.  Same form, different reference
 #     power, so  eps_rg = eps_rpk * P_max_patch / P_total  (both taken from rpk's own
-#     "Stats:" report of the scene, gray values).  Note rpk's err(L) is the spread of the kernel
-#     over the cubature points, RadGather's bfa estimate is the whole transported power, so at
-#     equal thresholds RadGather refines at least as much.
+#     "Stats:" report of the scene, gray values).  rpk's err(L) is the receiver's reflectance
+#     times the kernel's variation over its cubature points times the source radiance, which is
+#     RadGather's --oracle error (the script's default); its default bfa weighs the whole
+#     transported power, so at equal thresholds it refines more.
 #   * --min-area: same definition (fraction of the total scene area) -> --min-area = 1e-6.
 #   * clustering: rpk default on -> --clustering on.
 #   * iterations: RadGather has no fixed count; it iterates to --tol (default 1e-5); rpk does
@@ -62,6 +65,7 @@ log() { echo "[rpk-compare] $*" >&2; }
 
 RPK=""; RPK_BUILD=""; SCENE="hospital"; FALLBACK="office3"; OUT="out/rpk"; THREADS="1 2"
 ITER=10; RPK_EPS="1e-5"; CGAP=0; RPK_MINAREA="1e-6"; TIMEOUT=900; MEMGB=6; RG_BIN=""; NOBUILD=0; KEEP=0; REPORT_ONLY=0; RG_BUILD="$src/build"
+ORACLE=error
 while [ $# -gt 0 ]; do
   case "$1" in
     --rpk) RPK="${2:?--rpk needs a path}"; shift 2;;
@@ -74,6 +78,7 @@ while [ $# -gt 0 ]; do
     --rpk-eps) RPK_EPS="${2:?}"; shift 2;;
     --rpk-min-area) RPK_MINAREA="${2:?}"; shift 2;;
     --contact-gap) CGAP="${2:?}"; shift 2;;
+    --rg-oracle) ORACLE="${2:?}"; shift 2;;
     --timeout) TIMEOUT="${2:?}"; shift 2;;
     --mem-limit-gb) MEMGB="${2:?}"; shift 2;;
     --radgather) RG_BIN="${2:?}"; shift 2;;
@@ -334,10 +339,10 @@ run_rpk() {  # FILE TAG
 # --- one RadGather run ----------------------------------------------------------------------
 run_rg() {  # FILE TAG THREADS EPS
   local f="$1" tag="$2" t="$3" eps="$4"
-  log "RadGather on $(basename "$f"), $t thread(s): --eps $eps --min-area $RPK_MINAREA --clustering on --contact-gap $CGAP"
+  log "RadGather on $(basename "$f"), $t thread(s): --eps $eps --min-area $RPK_MINAREA --clustering on --contact-gap $CGAP --oracle $ORACLE"
   /usr/bin/python3 "$RUNNER" "rg-$tag-t$t" "$TIMEOUT" "$MEMKB" \
       "$OUT/runs/rg-$tag-t$t.stdout" "$OUT/runs/rg-$tag-t$t.stderr" -- \
-      "$RG" solve "$f" --eps "$eps" --min-area "$RPK_MINAREA" --clustering on --contact-gap "$CGAP" --threads "$t" \
+      "$RG" solve "$f" --eps "$eps" --min-area "$RPK_MINAREA" --clustering on --contact-gap "$CGAP" --oracle "$ORACLE" --threads "$t" \
       --out "" --stats "$OUT/runs/rg-$tag-t$t.stats.json" >"$OUT/runs/rg-$tag-t$t.json"
 }
 
@@ -381,7 +386,7 @@ log "mapped eps: rpk $RPK_EPS x P_max_patch/P_total -> RadGather --eps $EPS_RG"
 [ "$REPORT_ONLY" -eq 1 ] || for t in $THREADS; do run_rg "$RG_SCENE" "$T" "$t" "$EPS_RG"; done
 
 # --- report ---------------------------------------------------------------------------------
-RPK_CGAP="$CGAP" /usr/bin/python3 - "$OUT" "$SCENE" "$SCENE_FILE" "$RG_SCENE" "$EPS_RG" "$RPK_EPS" "$RPK_MINAREA" \
+RPK_CGAP="$CGAP" RPK_ORACLE="$ORACLE" /usr/bin/python3 - "$OUT" "$SCENE" "$SCENE_FILE" "$RG_SCENE" "$EPS_RG" "$RPK_EPS" "$RPK_MINAREA" \
     "$ITER" "$THREADS" "$READER_NOTE" "$RPK_SRC" "$RPK_EXE" "$RG_BIN" <<'PY'
 import glob, json, os, re, subprocess, sys, platform
 out, scene, scene_file, rg_scene, eps_rg, rpk_eps, min_area, iters, threads, reader_note, rpk_src, rpk_exe, rg_bin = sys.argv[1:14]
@@ -418,7 +423,7 @@ def rg_row(tag, th):
     rad = s.get('radiosity', {}); ts = s.get('time_s', {})
     em = rad.get('emitted_power_W'); tot = rad.get('total_power_W')
     return dict(
-        program='RadGather (--clustering on)', threads=int(th), scene=tag,
+        program='RadGather (--clustering on --oracle %s)' % os.environ.get('RPK_ORACLE', 'bfa'), threads=int(th), scene=tag,
         elements=rad.get('elements'), links=rad.get('links'), clusters=rad.get('clusters'),
         iterations=rad.get('iterations'), solver_cpu_s=None, radiosity_total_s=ts.get('radiosity_total'),
         wall_s=r.get('elapsed_s', r.get('wall_s')), user_s=r.get('user_s'),
@@ -468,6 +473,8 @@ L.append('| | rpk | RadGather |')
 L.append('|---|---|---|')
 L.append('| link error threshold | `-gr-link-error-threshold %s` (POWER_ERROR norm: vs eps x max single-patch emitted power = %s W) | `--eps %s` (= %s x P_max_patch / P_total = %s x %s / %s; vs eps x total emitted power) |' % (
     rpk_eps, fmt(rows[0]['max_patch_W']), eps_rg, rpk_eps, rpk_eps, fmt(rows[0]['max_patch_W']), fmt(rows[0]['emitted_W'])))
+L.append('| refinement oracle | error of the reflected power: rho_receiver x kernel variation x L_source | `--oracle %s`%s |' % (
+    os.environ.get('RPK_ORACLE', 'bfa'), ' (the same criterion)' if os.environ.get('RPK_ORACLE') == 'error' else ' (not the same criterion)'))
 L.append('| minimum element area | `-gr-min-elem-area %s` (x total area) | `--min-area %s` (x total area) |' % (min_area, min_area))
 L.append('| clustering | on (default, isotropic) | `--clustering on` |')
 L.append('| contact imprinting | none | `--contact-gap %s`%s |' % (os.environ.get('RPK_CGAP', '0'), ' (off: the same input faces)' if float(os.environ.get('RPK_CGAP', '0')) == 0 else ''))

@@ -349,6 +349,25 @@ namespace {
 bool carries(const Link& l) { return l.F > 0 || ((l.fromCluster() || l.toCluster()) && l.Fspread > 0); }
 }  // namespace
 
+// What multiplies pi * L_source * A_receiver in an element link's error estimate (Radiosity.h,
+// RadiosityOptions::Oracle).
+double RadiositySolver::oracleFactor(const Link& l, const Element& r) const {
+  using O = RadiosityOptions::Oracle;
+  switch (opt_.oracle) {
+    case O::BFA: return l.F;
+    case O::Spread: return l.cls == VisClass::Full ? double(l.Fspread) : l.F;
+    case O::Error: {
+      // A partly visible receiver's point kernel runs from about 0 (in shadow) to the unoccluded
+      // one: it deviates from its mean F*vis by at least F*max(vis, 1 - vis).
+      const double v = std::clamp(double(l.vis), 0.0, 1.0);
+      const double dK = l.cls == VisClass::Full ? double(l.Fspread)
+                                                : std::max(double(l.Fspread), l.F * std::max(v, 1 - v));
+      return r.rho.maxc() * dK;
+    }
+  }
+  return l.F;
+}
+
 void RadiositySolver::buildInitialLinks() {
   const int n = static_cast<int>(mesh_.patches.size());
   sol_.links_.clear();
@@ -463,7 +482,10 @@ void RadiositySolver::subdivide(int e) {
 void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending,
                                         bool& changed) {
   const double Ar = sol_.endpointArea(l.receiver), As = sol_.endpointArea(l.source);
-  const double f = kPi * std::max(l.F, double(l.Fspread)) * Ar;
+  // Oracle::Error weighs by what the receiver reflects (a cluster's patches: up to all of it).
+  const double rhoR = opt_.oracle == RadiosityOptions::Oracle::Error && !l.toCluster()
+                          ? sol_.elements_[size_t(l.receiver)].rho.maxc() : 1.0;
+  const double f = kPi * rhoR * std::max(l.F, double(l.Fspread)) * Ar;
   // The bound on the transport: the source's brightest patch, as for any link.
   const int c = l.fromCluster() ? clusterOfRef(l.source) : -1;
   const double Lmax = c >= 0 ? sol_.clusterMaxRadiance(c) : sol_.elements_[size_t(l.source)].L.maxc();
@@ -521,9 +543,7 @@ void RadiositySolver::refinePass(bool& changed) {
       }
       const Element& r = sol_.elements_[l.receiver];
       const Element& s = sol_.elements_[l.source];
-      const double dF = opt_.oracle == RadiosityOptions::Oracle::BFA || l.cls != VisClass::Full
-                            ? l.F : double(l.Fspread);
-      const double oracle = kPi * s.L.maxc() * dF * r.area;
+      const double oracle = kPi * s.L.maxc() * oracleFactor(l, r) * r.area;
       int split = -1;
       if (oracle > threshold_) {
         const bool rOk = r.area * 0.25 >= minArea_, sOk = s.area * 0.25 >= minArea_;

@@ -31,7 +31,12 @@ struct RadiosityOptions {
   /// The default, 5e-5, takes the final gather's bias floor on the Cornell box to about 0.9%
   /// (2e-4: 1.4%; README, Hierarchical radiosity, "The default eps").
   double eps = 5e-5;
-  enum class Oracle { BFA, Spread } oracle = Oracle::BFA;
+  /// Oracle::Error estimates the error of the reflected power rather than the power carried, as
+  /// RenderPark's Galerkin solver does: rho_receiver (max channel) times the kernel's variation
+  /// over the receiver, the spread for fully visible links and at least F*max(vis, 1 - vis) for
+  /// partly visible ones; its cluster links take the same bound as the others, times the
+  /// receiver element's reflectance (1 for a receiver cluster).
+  enum class Oracle { BFA, Spread, Error } oracle = Oracle::BFA;
   /// Smallest element area, relative to the total scene area.
   double minAreaRel = 1e-5;
   int visRays = 16;        ///< shadow rays per link: a k x k stratified pattern (k = sqrt)
@@ -168,6 +173,7 @@ private:
   /// Why a solve whose power passed its bound stops: the leaf whose links gather the most.
   std::string divergenceMessage(double power, double most, int sweeps) const;
   void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
+  double oracleFactor(const Link& l, const Element& r) const;
   void subdivide(int e);
   /// Throws (ErrorKind::IO) when `links` links and the elements would pass memoryBudget_.
   void checkMemory(size_t links, const char* phase) const;

@@ -123,9 +123,12 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="BFA (pi L F A)"/>
           <Entry value="1" text="Spread (of the point form factor)"/>
+          <Entry value="2" text="Error (reflectance x kernel variation)"/>
         </EnumerationDomain>
         <Documentation>Error estimate of a link: brightness-weighted form factor (Hanrahan et
-        al.) or the spread of the point form factor over the receiver.</Documentation>
+        al.), the spread of the point form factor over the receiver, or the error of the
+        reflected power (the receiver's reflectance times the kernel's variation, as
+        RenderPark's Galerkin solver).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Clustering" label="Clustering" command="SetClustering"
                          number_of_elements="1" default_values="2">

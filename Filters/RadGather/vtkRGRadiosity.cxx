@@ -40,8 +40,9 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
     const rg::PatchMesh mesh = rgvtk::polyDataToPatches(input);
     rg::RadiosityOptions opt;
     opt.eps = this->Eps;
-    opt.oracle = this->Oracle == ORACLE_SPREAD ? rg::RadiosityOptions::Oracle::Spread
-                                               : rg::RadiosityOptions::Oracle::BFA;
+    opt.oracle = this->Oracle == ORACLE_SPREAD  ? rg::RadiosityOptions::Oracle::Spread
+                 : this->Oracle == ORACLE_ERROR ? rg::RadiosityOptions::Oracle::Error
+                                                : rg::RadiosityOptions::Oracle::BFA;
     opt.clustering = this->Clustering == CLUSTERING_ON
                        ? rg::RadiosityOptions::Clustering::On
                        : (this->Clustering == CLUSTERING_OFF ? rg::RadiosityOptions::Clustering::Off
@@ -105,7 +106,7 @@ void vtkRGRadiosity::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Eps: " << this->Eps << "\n"
-     << indent << "Oracle: " << (this->Oracle == ORACLE_SPREAD ? "spread" : "bfa") << "\n"
+     << indent << "Oracle: " << (this->Oracle == ORACLE_SPREAD ? "spread" : this->Oracle == ORACLE_ERROR ? "error" : "bfa") << "\n"
      << indent << "Clustering: " << this->Clustering << "\n"
      << indent << "Closure: " << (this->Closure == CLOSURE_OFF ? "off" : "on") << "\n"
      << indent << "MinArea: " << this->MinArea << "\n"

@@ -36,7 +36,8 @@ public:
   enum OracleType
   {
     ORACLE_BFA = 0,   ///< estimate pi * L_source * F * A_receiver (Hanrahan et al.)
-    ORACLE_SPREAD = 1 ///< spread of the point form factor over the receiver
+    ORACLE_SPREAD = 1, ///< spread of the point form factor over the receiver
+    ORACLE_ERROR = 2   ///< receiver reflectance x the kernel's variation (RenderPark's)
   };
 
   ///@{
@@ -47,8 +48,8 @@ public:
   ///@}
 
   ///@{
-  /// Refinement oracle, ORACLE_BFA (default) or ORACLE_SPREAD.
-  vtkSetClampMacro(Oracle, int, ORACLE_BFA, ORACLE_SPREAD);
+  /// Refinement oracle, ORACLE_BFA (default), ORACLE_SPREAD or ORACLE_ERROR.
+  vtkSetClampMacro(Oracle, int, ORACLE_BFA, ORACLE_ERROR);
   vtkGetMacro(Oracle, int);
   ///@}
 

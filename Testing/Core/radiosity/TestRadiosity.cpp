@@ -304,6 +304,38 @@ TEST(Radiosity, RefinementIsBrightnessWeighted) {
   EXPECT_GT(b.stats().links, a.stats().links);
 }
 
+// Oracle::Error weighs a link by what its receiver reflects: a black floor under a small lamp
+// is split by the BFA oracle (it receives the most) and never by Error (nothing it receives
+// comes back), while the grey walls are refined by both. With the reflectance dropped from the
+// Error estimate the floor is split as under BFA.
+TEST(Radiosity, ErrorOracleRefinesOnlyWhatReflects) {
+  Scene sc;
+  const int grey = addMaterial(sc, RGB(0.5), RGB(0.0)), black = addMaterial(sc, RGB(0.0), RGB(0.0));
+  const int mats[6] = {grey, grey, black, grey, grey, grey};  // y = 0, the floor, is black
+  sc = closedBox(1.0, Vec3(0.0), mats, sc);
+  const int light = addMaterial(sc, RGB(0.5), RGB(50.0));
+  const Vec3 below(0.5, 0.0, 0.5);
+  addQuad(sc, Vec3(0.4, 0.999, 0.4), Vec3(0.6, 0.999, 0.4), Vec3(0.6, 0.999, 0.6), Vec3(0.4, 0.999, 0.6), light,
+          &below);
+  PatchMesh mesh = meshScene(sc);
+  auto split = [&](RadiosityOptions::Oracle oracle, bool floor) {
+    RadiosityOptions o = fastOptions();
+    o.eps = 1e-4;
+    o.oracle = oracle;
+    RadiositySolver s(mesh, o);
+    s.solve();
+    int n = 0;
+    for (const Element& e : s.elements()) {
+      const bool onFloor = mesh.materials.at(mesh.patches.at(size_t(e.patch)).material).reflectance.maxc() == 0;
+      if (e.level > 0 && onFloor == floor) ++n;
+    }
+    return n;
+  };
+  EXPECT_GT(split(RadiosityOptions::Oracle::BFA, true), 0);
+  EXPECT_EQ(split(RadiosityOptions::Oracle::Error, true), 0);
+  EXPECT_GT(split(RadiosityOptions::Oracle::Error, false), 0);
+}
+
 // Hard geometry stays finite: a sliver emitter (aspect ratio 1e6) and a tiny patch (1e-6 of
 // the box's size) inside a box. The solution has no NaN or Inf, is non-negative, and the
 // energy balance identity at every leaf holds (L = Le + rho * gathered, to 1e-9 relative).
