@@ -8,12 +8,14 @@ set(RG_CORE_SOURCES
   scene/ParseUtil.cpp
   scene/SceneIO.cpp
   scene/MgfReader.cpp
+  scene/MgfPrimitives.cpp
   scene/Colorimetry.cpp
   scene/Meshing.cpp
   geometry/RayScene.cpp
   radiosity/Shaft.cpp
   geometry/FormFactor.cpp
   radiosity/Radiosity.cpp
+  radiosity/Linking.cpp
   radiosity/Closure.cpp
   radiosity/Solution.cpp
   radiosity/Cluster.cpp

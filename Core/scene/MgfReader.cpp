@@ -13,6 +13,7 @@
 #include "scene/Scene.h"
 #include "scene/ParseUtil.h"
 #include "scene/Colorimetry.h"
+#include "scene/MgfPrimitives.h"
 #include "Error.h"
 
 #include <glm/mat3x3.hpp>
@@ -157,23 +158,6 @@ struct IncludedError {
   ErrorKind kind;
   std::vector<std::string> chain;
 };
-
-/// A local polygon mesh of one entity, before the transform.
-struct LocalMesh {
-  std::vector<Vec3> points;
-  std::vector<std::vector<int>> faces;
-  void reverse() {
-    for (auto& f : faces) std::reverse(f.begin(), f.end());
-  }
-};
-
-/// Unit vectors u, v with (u, v, w) right-handed and orthonormal; w is a unit vector.
-void axes(const Vec3& w, Vec3& u, Vec3& v) {
-  Vec3 t, b;
-  makeFrame(w, t, b);
-  u = t;
-  v = glm::cross(w, u);
-}
 
 class MgfReader {
 public:
@@ -708,34 +692,10 @@ private:
     }
   }
 
-  Vec3 circle(const Vec3& u, const Vec3& v, int k) const {
-    const double phi = 2.0 * kPi * k / segments_;
-    return std::cos(phi) * u + std::sin(phi) * v;
-  }
-
   /// Sphere: segments_ around the local z axis, segments_/2 bands from pole to pole.
   void sphere(const Vec3& c, double r) {
     if (r == 0.0) error("sphere radius is zero");
-    const double R = std::fabs(r);
-    const int n = segments_, bands = segments_ / 2;
-    LocalMesh m;
-    auto idx = [&](int j, int k) {  // ring j (0: north pole, bands: south pole), point k
-      if (j == 0) return 0;
-      if (j == bands) return 1 + (bands - 1) * n;
-      return 1 + (j - 1) * n + (k % n);
-    };
-    m.points.push_back(c + Vec3(0, 0, R));
-    for (int j = 1; j < bands; ++j) {
-      const double theta = kPi * j / bands;
-      for (int k = 0; k < n; ++k)
-        m.points.push_back(c + R * (std::sin(theta) * circle(Vec3(1, 0, 0), Vec3(0, 1, 0), k) +
-                                    std::cos(theta) * Vec3(0, 0, 1)));
-    }
-    m.points.push_back(c - Vec3(0, 0, R));
-    for (int j = 0; j < bands; ++j)
-      for (int k = 0; k < n; ++k) m.faces.push_back({idx(j, k), idx(j + 1, k), idx(j + 1, k + 1), idx(j, k + 1)});
-    if (r < 0) m.reverse();
-    emit(m);
+    emit(tessellateSphere(c, r, segments_));
   }
 
   /// Cone frustum (cone and cyl): open-ended, segments_ faces around the axis.
@@ -748,26 +708,8 @@ private:
     if (!(len > 0.0))
       error("the axis has zero length: vertices " + squote(t()[i1]) + " and " + squote(t()[i2]) + " are at the same point");
     Vec3 u, v;
-    axes((p2 - p1) / len, u, v);
-    LocalMesh m;
-    const int n = segments_;
-    auto ringOf = [&](const Vec3& p, double r) {
-      const int first = static_cast<int>(m.points.size());
-      if (r == 0.0) {
-        m.points.push_back(p);
-        return std::vector<int>(n, first);
-      }
-      std::vector<int> ids;
-      for (int k = 0; k < n; ++k) {
-        ids.push_back(first + k);
-        m.points.push_back(p + std::fabs(r) * circle(u, v, k));
-      }
-      return ids;
-    };
-    const std::vector<int> a = ringOf(p1, r1), b = ringOf(p2, r2);
-    for (int k = 0; k < n; ++k) m.faces.push_back({a[k], a[(k + 1) % n], b[(k + 1) % n], b[k]});
-    if (r1 < 0.0 || r2 < 0.0) m.reverse();
-    emit(m);
+    axesAround((p2 - p1) / len, u, v);
+    emit(tessellateFrustum(p1, r1, p2, r2, u, v, segments_));
   }
 
   void prism() {
@@ -810,18 +752,8 @@ private:
     const double rmin = radius(2, "inner radius"), rmax = radius(3, "outer radius");
     if (!(rmin >= 0.0 && rmax > rmin)) error("ring radii must satisfy 0 <= inner < outer, got " + fmt(rmin) + " and " + fmt(rmax));
     Vec3 u, v;
-    axes(w, u, v);
-    LocalMesh m;
-    const int n = segments_;
-    for (int k = 0; k < n; ++k) m.points.push_back(c.p + rmax * circle(u, v, k));
-    if (rmin == 0.0) {
-      m.points.push_back(c.p);
-      for (int k = 0; k < n; ++k) m.faces.push_back({n, k, (k + 1) % n});
-    } else {
-      for (int k = 0; k < n; ++k) m.points.push_back(c.p + rmin * circle(u, v, k));
-      for (int k = 0; k < n; ++k) m.faces.push_back({n + k, k, (k + 1) % n, n + (k + 1) % n});
-    }
-    emit(m);
+    axesAround(w, u, v);
+    emit(tessellateRing(c.p, u, v, rmin, rmax, segments_));
   }
 
   /// Torus: segments_ around the axis and segments_ around the tube.
@@ -833,21 +765,9 @@ private:
     if (rmin == 0.0 || (inward ? !(rmax < rmin) : !(rmax > rmin)))
       error("torus radii must satisfy 0 < inner < outer (both negative to face inward), got " + fmt(rmin) + " and " +
             fmt(rmax));
-    const double big = 0.5 * (std::fabs(rmin) + std::fabs(rmax)), small = 0.5 * (std::fabs(rmax) - std::fabs(rmin));
     Vec3 u, v;
-    axes(w, u, v);
-    LocalMesh m;
-    const int n = segments_;
-    for (int j = 0; j < n; ++j) {
-      const double psi = 2.0 * kPi * j / n;
-      for (int k = 0; k < n; ++k)
-        m.points.push_back(c.p + (big + small * std::cos(psi)) * circle(u, v, k) + small * std::sin(psi) * w);
-    }
-    auto idx = [&](int j, int k) { return (j % n) * n + (k % n); };
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) m.faces.push_back({idx(j, k), idx(j, k + 1), idx(j + 1, k + 1), idx(j + 1, k)});
-    if (inward) m.reverse();
-    emit(m);
+    axesAround(w, u, v);
+    emit(tessellateTorus(c.p, w, u, v, rmin, rmax, inward, segments_));
   }
 };
 

@@ -10,6 +10,7 @@ add_executable(RadGatherCoreTests
   sampling/TestPiecewiseConstant2D.cpp
   scene/TestSceneIO.cpp
   scene/TestMgf.cpp
+  scene/TestMgfPrimitives.cpp
   scene/TestMeshing.cpp
   scene/TestImprint.cpp
   radiosity/TestRadiosity.cpp
