@@ -12,8 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <list>
+#include <map>
 #include <memory>
 #include <unordered_map>
 
@@ -240,7 +240,6 @@ private:
     return out;
   }
 
-  // Remove repeated and collinear vertices; lengths are compared relative to the scene size.
   // A face with the vertices of an earlier one, in the same cyclic order (so facing the same
   // way), is dropped: a scene that holds an object twice (RenderPark's hospital includes its
   // furniture from two files) would otherwise count its light twice, and a receiver's form
@@ -273,6 +272,7 @@ private:
     return true;
   }
 
+  // Remove repeated and collinear vertices; lengths are compared relative to the scene size.
   std::vector<Vec3> cleanLoop(const std::vector<Vec3>& in) const {
     const double tol = 1e-12 * scale_;
     std::vector<Vec3> p;

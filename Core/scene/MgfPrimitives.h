@@ -20,8 +20,9 @@ struct LocalMesh {
 void axesAround(const Vec3& w, Vec3& u, Vec3& v);
 
 /// Sphere of centre c and radius |r|: `segments` around the z axis, segments/2 bands from pole
-/// to pole (quads, with degenerate ones at the poles that the reader drops). Facing out for
-/// r > 0, in for r < 0. r != 0; segments even and at least 4.
+/// to pole, all quads (those at the poles repeat the pole's point, so they are triangles, which
+/// the reader emits as such). Facing out for r > 0, in for r < 0. r != 0; segments even and at
+/// least 4.
 LocalMesh tessellateSphere(const Vec3& c, double r, int segments);
 
 /// Open cone frustum along p1 -> p2 (a unit axis w = (p2 - p1)/|p2 - p1|, its frame u, v), radii

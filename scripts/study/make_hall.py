@@ -81,7 +81,8 @@ def seat(path):
     for x in (-0.2, 0.2):
         for y in (-0.2, 0.2):
             m.cyl([x, y, 0.0], [x, y, 0.45], 0.02)
-    return m.polygons, m.write(path, ["One seat of hall.mgf (scripts/study/make_hall.py): legs on z = 0, facing -y."])
+    m.write(path, ["One seat of hall.mgf (scripts/study/make_hall.py): legs on z = 0, facing -y."])
+    return m.polygons
 
 
 def hall(path, cols, rows, seat_polygons):
@@ -113,9 +114,10 @@ def hall(path, cols, rows, seat_polygons):
     # The seats: COLS across at 0.8 m, ROWS back from y = 8 at 1.2 m.
     x0 = (W - 0.8 * (cols - 1)) / 2
     m.add("xf -t %.6g 8 0 -a %d -t 0.8 0 0 -a %d -t 0 1.2 0" % (x0, cols, rows), "i seat.mgf", "xf")
-    return m.polygons + cols * rows * seat_polygons, m.write(path, ["A lecture hall of %d seats for RadGather's end-to-end scale run, written by" % (cols * rows),
+    m.write(path, ["A lecture hall of %d seats for RadGather's end-to-end scale run, written by" % (cols * rows),
                    "scripts/study/make_hall.py (z up, metres).",
                    "radgather-camera eye 15 39 6 target 15 4 1 up 0 0 1 fovy 60"])
+    return m.polygons + cols * rows * seat_polygons
 
 
 def main():
@@ -128,8 +130,8 @@ def main():
         ap.error("--cols and --rows must be positive and fit the hall (at most %d x %d)" %
                  (int((W - 1.5) / 0.8) + 1, int((D - 9) / 1.2) + 1))
     os.makedirs(a.out, exist_ok=True)
-    n_seat, _ = seat(os.path.join(a.out, "seat.mgf"))
-    n, _ = hall(os.path.join(a.out, "hall.mgf"), a.cols, a.rows, n_seat)
+    n_seat = seat(os.path.join(a.out, "seat.mgf"))
+    n = hall(os.path.join(a.out, "hall.mgf"), a.cols, a.rows, n_seat)
     # What RadGather must read: scripts/hall.sh checks its count of input faces against this.
     with open(os.path.join(a.out, "expected.json"), "w") as f:
         json.dump({"input_polygons": n, "seats": a.cols * a.rows, "polygons_per_seat": n_seat}, f)

@@ -20,8 +20,9 @@ Vec3 centroid(const LocalMesh& m, const std::vector<int>& f) {
   for (int i : f) c += m.points[size_t(i)];
   return c / double(f.size());
 }
-// The surface's vector area (0 for a closed one) relative to its area, and how many faces face
-// towards `away(centroid)` (a direction the face should turn from: its normal's dot with it < 0).
+// The surface's vector area (0 for a closed one) relative to its area, how many faces have an
+// area, and how many of those face towards `away(centroid)` (a direction the face should turn
+// from: its normal's dot with it < 0).
 struct Check {
   double closure = 0;
   int facingWrong = 0, faces = 0;
@@ -32,7 +33,7 @@ template <class Away> Check check(const LocalMesh& m, Away&& away) {
   Check c;
   for (const auto& f : m.faces) {
     const Vec3 n = newell(m, f);
-    if (glm::length(n) < 1e-14) continue;  // the poles' degenerate quads (the reader drops them)
+    if (glm::length(n) < 1e-14) continue;
     sum += n;
     area += glm::length(n);
     ++c.faces;
@@ -49,7 +50,8 @@ TEST(MgfPrimitiveMeshes, SphereIsClosedAndFacesOut) {
     const Check out = check(tessellateSphere(c, 2.0, seg), [&](const Vec3& p) { return p - c; });
     EXPECT_LT(out.closure, 1e-12) << seg;
     EXPECT_EQ(out.facingWrong, 0) << seg;
-    EXPECT_EQ(out.faces, seg * (seg / 2 - 2) + 2 * seg) << seg;  // quads, and a triangle fan at each pole
+    // Every face has an area: the pole quads, which repeat the pole's point, are triangles.
+    EXPECT_EQ(out.faces, seg * (seg / 2)) << seg;
     const Check in = check(tessellateSphere(c, -2.0, seg), [&](const Vec3& p) { return c - p; });
     EXPECT_EQ(in.facingWrong, 0) << seg;
   }
