@@ -125,6 +125,9 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
                       "of reading the solution there (0: never)",
                       0, 1e3},
            o.nearFactor);
+  v.number(OptionInfo{"indirect-samples", "IndirectSamples",
+                      "nee: hemisphere samples of L - Le per gather sample (the emitters are sampled once)", 1, 1024},
+           o.indirectSamples);
   v.number(OptionInfo{"guide", "Guide",
                       "nee: guide the hemisphere sample by the solution's L - Le measured per element, with this many "
                       "rays per gather sample expected there (0: the cosine hemisphere)",

@@ -28,6 +28,9 @@ public:
   /// Before an image: expected gather samples per leaf element (indexed by element id; 0 for
   /// the leaves no pixel centre sees). Deterministic input; called once, before any sample.
   virtual void plan(const std::vector<float>& samplesPerLeaf) const {}
+  /// Direction pairs a sample takes from the pixel's stratified set (SampleContext::uh): the
+  /// tile renderer stratifies spp * hitSamples * directionPairs() of them over the pixel.
+  virtual int directionPairs() const { return 1; }
 };
 
 class RadianceDisplay {

@@ -79,6 +79,8 @@ RGB Gatherer::irradiance(const GatherPoint& p, SampleContext& c) const {
 
 bool Gatherer::wantsCoverage() const { return estimator_ && estimator_->wantsCoverage(); }
 
+int Gatherer::directionPairs() const { return estimator_ ? estimator_->directionPairs() : 1; }
+
 void Gatherer::plan(const std::vector<float>& samplesPerLeaf) const {
   if (estimator_) estimator_->plan(samplesPerLeaf);
 }

@@ -86,6 +86,13 @@ struct GatherOptions {
   /// no ray), is added, and subtracted again where the hemisphere ray meets them. Unbiased for
   /// any choice of links; costs a Lambert contour per link per camera hit. 0: none.
   int controlTerms = 0;
+  /// nee: hemisphere samples of L~ - L~e per gather sample, each on its own stratum of the
+  /// pixel's direction set, against one emitter sample. The emitters' part is stratified over
+  /// the pixel and cheap; what is left of nee's noise is the hemisphere's. 4 (the default):
+  /// measured at 256^2, 64 spp, one pair of seeds, the render's noise^2 x time fell to 0.38,
+  /// 0.41 and 0.45 of one sample's on the Cornell box, the occluded room and the office
+  /// (README, Final gather). 1: the paper's NEE.
+  int indirectSamples = 4;
   /// nee: radiosity-guided hemisphere (gather/HemisphereGuide.h). The hemisphere sample of
   /// L~ - L~e is drawn from a per-leaf piecewise-constant density on the cosine map's square,
   /// measured once per leaf by rays from over it: guideFloor of the density is even, the rest
@@ -153,6 +160,8 @@ public:
   /// Whether the estimator plans from the image's expected samples per leaf, and the plan
   /// (IrradianceEstimator::plan); the tile renderer calls them before the image.
   bool wantsCoverage() const;
+  /// IrradianceEstimator::directionPairs() (1 for a display).
+  int directionPairs() const;
   void plan(const std::vector<float>& samplesPerLeaf) const;
 
   /// One sample of I(x) = integral L~ G dA at p with the configured estimator (0 for a display).

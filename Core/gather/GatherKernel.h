@@ -83,6 +83,10 @@ struct SampleContext {
   Rng& rng;
   RayCounts& rays;
   double u[2] = {0.5, 0.5};        ///< the sample's pair from the pixel's stratified set
+  /// All of the sample's direction pairs (IrradianceEstimator::directionPairs(), u the first):
+  /// uh[2m], uh[2m + 1] for m < pairs. Null for one pair (then u is it).
+  const double* uh = nullptr;
+  int pairs = 1;
   /// A second stratified pair, for the first point's emitter samples (DirectLight), with its
   /// own permutation: used once, by the first DirectLight::estimate of the sample (which
   /// clears `light`); later bounces and contexts without it draw from rng.

@@ -13,7 +13,7 @@ class NextEvent final : public IrradianceEstimator {
 public:
   NextEvent(const GatherKernel& k, const GatherOptions& o)
       : k_(k), direct_(k, o.neeSumLimit, o.lightAreaBeyond), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor),
-        control_(o.controlTerms > 0) {
+        control_(o.controlTerms > 0), indirect_(o.indirectSamples) {
     if (o.guide > 0) guide_ = std::make_unique<HemisphereGuide>(k, o.guide, o.guideCells, o.guideFloor, o.seed);
   }
 
@@ -22,14 +22,13 @@ public:
     if (guide_) guide_->plan(samplesPerLeaf);
   }
 
+  int directionPairs() const override { return indirect_; }
+
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     RGB direct = direct_.estimate(p, c);
-    if (bounces_ <= 1 && near2_ <= 0 && !control_ && !guide_) return direct + k_.cosineGather(p, c, true);
-    // The hemisphere's pair, through the leaf's guide if any: the direction's density is then
-    // d * cos / pi, and every term the hemisphere sample carries is divided by d.
-    double u0 = c.u[0], u1 = c.u[1], inv = 1.0;
-    if (guide_) inv = 1.0 / guide_->grid(p.leaf, c.rays).sample(u0, u1);
-    // With control variates: + integral of g cos dw (exact) - pi g(y) at the hit, g constant
+    if (bounces_ <= 1 && near2_ <= 0 && !control_ && !guide_ && indirect_ == 1)
+      return direct + k_.cosineGather(p, c, true);
+    // With control variates: + integral of g cos dw (exact) - pi g(y) at each hit, g constant
     // on the solid angle of each control link (GatherKernel::controlIntegral).
     const LinkTable* tb = control_ ? &k_.table(p.leaf) : nullptr;
     RGB cv(0.0);
@@ -44,16 +43,34 @@ public:
         }
       }
     }
+    if (indirect_ == 1 || !c.uh) return direct + cv + hemisphere(p, c.u[0], c.u[1], tb, c);
+    // indirect_ hemisphere samples of L~ - L~e, each on its own stratum of the pixel's set,
+    // against the one emitter sample: the emitters' part is the better stratified and the
+    // cheaper, the hemisphere's the noisier (Final gather).
+    RGB h(0.0);
+    for (int m = 0; m < c.pairs; ++m) h += hemisphere(p, c.uh[2 * m], c.uh[2 * m + 1], tb, c);
+    return direct + cv + h * (1.0 / c.pairs);
+  }
+
+private:
+  // One hemisphere sample of L~ - L~e (pi times its radiance over the direction's density
+  // relative to the cosine's) from the pair (u0, u1), through the leaf's guide if any: the
+  // direction's density is then d * cos / pi, and every term it carries is divided by d.
+  // With a control table tb, minus pi g at the hit.
+  RGB hemisphere(const GatherPoint& p, double u0, double u1, const LinkTable* tb, SampleContext& c) const {
+    double inv = 1.0;
+    if (guide_) inv = 1.0 / guide_->grid(p.leaf, c.rays).sample(u0, u1);
     GatherPoint q;
     const bool hit = k_.traceCosine(p, u0, u1, c, q);
-    if (tb) cv = cv - k_.controlValue(*tb, hit ? q.leaf : -1) * (kPi * inv);
-    if (!hit) return direct + cv;
+    RGB cv(0.0);
+    if (tb) cv = k_.controlValue(*tb, hit ? q.leaf : -1) * (-kPi * inv);
+    if (!hit) return cv;
     if (bounces_ > 1 || near2_ > 0) {
       const Element& e = k_.elements()[q.leaf];
-      if (bounces_ > 1) return direct + cv + further(q, e.rho * inv, 2, 0, c);
-      if (near(p, q, e)) return direct + cv + further(q, e.rho * inv, 2, 1, c);
+      if (bounces_ > 1) return cv + further(q, e.rho * inv, 2, 0, c);
+      if (near(p, q, e)) return cv + further(q, e.rho * inv, 2, 1, c);
     }
-    return direct + cv + k_.indirectRadiance(q.leaf) * (kPi * inv);
+    return cv + k_.indirectRadiance(q.leaf) * (kPi * inv);
   }
 
 private:
@@ -88,6 +105,7 @@ private:
   int bounces_;
   double near2_;
   bool control_;
+  int indirect_;
   std::unique_ptr<HemisphereGuide> guide_;
 };
 std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {

@@ -92,6 +92,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
   PinholeCamera cam(opt.camera, opt.width, opt.height);
   Image img(opt.width, opt.height);
   const int W = opt.width, H = opt.height, T = opt.tile, N = opt.spp, K = opt.hitSamples;
+  const int M = g.directionPairs();  // direction pairs per gather sample
   const int tilesX = (W + T - 1) / T, tilesY = (H + T - 1) / T;
   std::atomic<uint64_t> nCam{0}, nShadow{0}, nHemi{0}, nGuide{0};
   const RayScene& rs = kernel.rayScene();
@@ -123,7 +124,7 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
       });
     });
     std::vector<float> expected(el.size());
-    for (size_t i = 0; i < el.size(); ++i) expected[i] = float(hits[i].load()) * float(N) * float(K);
+    for (size_t i = 0; i < el.size(); ++i) expected[i] = float(hits[i].load()) * float(N) * float(K) * float(M);
     g.plan(expected);
     nGuide += uint64_t(W) * uint64_t(H);
   }
@@ -132,14 +133,14 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
     const int tx = tile % tilesX, ty = tile / tilesX;
     RayCounts rays;
     HitCache cache;
-    std::vector<double> pix, dirs, lights;
-    std::vector<int> order(N), dirOrder(N * K), lightOrder(N * K);
+    std::vector<double> pix, dirs, lights, pairs(2 * size_t(M));
+    std::vector<int> order(N), dirOrder(size_t(N) * K * M), lightOrder(N * K);
     for (int py = ty * T; py < std::min(H, (ty + 1) * T); ++py)
       for (int px = tx * T; px < std::min(W, (tx + 1) * T); ++px) {
         const uint64_t pixel = uint64_t(py) * uint64_t(W) + uint64_t(px);
         Rng rng(hashCombine(opt.seed, pixel), 0x5bd1e995u);
         stratified2D(N, rng, pix);
-        stratified2D(N * K, rng, dirs);
+        stratified2D(N * K * M, rng, dirs);
         std::iota(order.begin(), order.end(), 0);
         shuffle(order, rng);  // decorrelate the pixel strata from the gather strata
         // A sample's discrete stratum (c.stratum: which link, which emitter) and its direction
@@ -155,9 +156,18 @@ Image renderTiles(const Gatherer& g, GatherStats& st) {
         std::iota(lightOrder.begin(), lightOrder.end(), 0);
         shuffle(lightOrder, rng);
         // Gather sample s of the pixel: its direction pair, its light pair and its stratum.
+        // With M pairs a sample, sample s takes strata s*M .. s*M+M-1 of the permuted set.
         auto take = [&](SampleContext& c, int s) {
-          c.u[0] = dirs[2 * dirOrder[s]];
-          c.u[1] = dirs[2 * dirOrder[s] + 1];
+          c.u[0] = dirs[2 * dirOrder[size_t(s) * M]];
+          c.u[1] = dirs[2 * dirOrder[size_t(s) * M] + 1];
+          if (M > 1) {
+            for (int m = 0; m < M; ++m) {
+              pairs[2 * m] = dirs[2 * dirOrder[size_t(s) * M + m]];
+              pairs[2 * m + 1] = dirs[2 * dirOrder[size_t(s) * M + m] + 1];
+            }
+            c.uh = pairs.data();
+            c.pairs = M;
+          }
           c.ul[0] = lights[2 * lightOrder[s]];
           c.ul[1] = lights[2 * lightOrder[s] + 1];
           c.light = true;

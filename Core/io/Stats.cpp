@@ -193,6 +193,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"bounces", go.bounces},
                  {"near_factor", go.nearFactor},
                  {"control_terms", go.controlTerms},
+                 {"indirect_samples", go.indirectSamples},
                  {"guide", go.guide},
                  {"guide_cells", go.guideCells},
                  {"guide_floor", go.guideFloor},

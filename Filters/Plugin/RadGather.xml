@@ -332,6 +332,14 @@
           this many fully visible links per element, those carrying the most indirect light, are
           integrated analytically and subtracted where the hemisphere ray meets them (0: none).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="IndirectSamples" label="Indirect Samples (NEE)" command="SetIndirectSamples"
+                         number_of_elements="1" default_values="4">
+        <IntRangeDomain name="range" min="1" max="1024"/>
+        <Documentation>Next-event estimation: hemisphere samples of the indirect light L - Le per
+          gather sample, each on its own stratum of the pixel, against one emitter sample. The
+          emitters' part is the better stratified and the cheaper; the hemisphere's is the
+          noisier (1: the paper's one sample).</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="Guide" label="Guided Hemisphere (NEE)" command="SetGuide"
                             number_of_elements="1" default_values="0.1">
         <DoubleRangeDomain name="range" min="0" max="1000"/>

@@ -164,6 +164,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
     go.controlTerms = this->ControlTerms;
+    go.indirectSamples = this->IndirectSamples;
     go.guide = this->Guide;
     go.guideCells = this->GuideCells;
     go.guideFloor = this->GuideFloor;
@@ -216,6 +217,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
      << indent << "ControlTerms: " << this->ControlTerms << "\n"
+     << indent << "IndirectSamples: " << this->IndirectSamples << "\n"
      << indent << "Guide: " << this->Guide << "\n"
      << indent << "GuideCells: " << this->GuideCells << "\n"
      << indent << "GuideFloor: " << this->GuideFloor << "\n"

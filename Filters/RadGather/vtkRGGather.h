@@ -168,6 +168,10 @@ public:
   /// per leaf, integrated analytically (0: none).
   vtkSetClampMacro(ControlTerms, int, 0, 1024);
   vtkGetMacro(ControlTerms, int);
+  /// nee: hemisphere samples of L - Le per gather sample, against one emitter sample
+  /// (default 4; 1: the paper's one).
+  vtkSetClampMacro(IndirectSamples, int, 1, 1024);
+  vtkGetMacro(IndirectSamples, int);
   /// nee: guide the hemisphere sample by the solution's L - Le, measured per element with this
   /// many rays per gather sample expected there (0: the cosine hemisphere; default 0.1), on at
   /// most GuideCells x GuideCells cells (default 16), GuideFloor of the density even (0.25).
@@ -232,6 +236,7 @@ protected:
   int Bounces = 1;
   double NearFactor = 0.0;
   int ControlTerms = 0;
+  int IndirectSamples = 4;
   double Guide = 0.1;
   int GuideCells = 16;
   double GuideFloor = 0.25;

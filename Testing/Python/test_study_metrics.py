@@ -100,3 +100,20 @@ def test_fit_floor_and_time_to_reach():
     assert metrics.time_to_reach(t, e, 2.0) == 1.0
     assert metrics.interp_loglog(t, e, 100.0) == pytest.approx(0.1, rel=1e-12)
     assert metrics.interp_loglog(t, e, 5000.0) is None
+
+
+def test_equal_time_mse():
+    """A setting with 1/sqrt(2) of the base's error at every time has half its MSE at equal time;
+    one twice as slow at the same spp, with the same error per spp, falls as 1/sqrt(t): at the
+    base's time it has twice the MSE. Times outside the setting's runs are left out."""
+    base = [{"spp": n, "wall_s": 0.01 * n, "rel_rmse_c": 0.4 / math.sqrt(n)} for n in (4, 16, 64, 256)]
+    half = [dict(q, rel_rmse_c=q["rel_rmse_c"] / math.sqrt(2)) for q in base]
+    slow = [dict(q, wall_s=2 * q["wall_s"]) for q in base]
+    S = {"gather": {"nee plain": base, "half": half, "slow": slow}}
+    r = metrics.equal_time_mse(S, "half")
+    assert [q["spp"] for q in r] == [4, 16, 64, 256]
+    assert all(q["ratio"] == pytest.approx(0.5) for q in r)
+    r = metrics.equal_time_mse(S, "slow")
+    assert [q["spp"] for q in r] == [16, 64, 256]  # base's 4-spp time is before slow's first run
+    assert all(q["ratio"] == pytest.approx(2.0) for q in r)
+    assert metrics.equal_time_mse(S, "missing") == []

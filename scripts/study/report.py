@@ -9,10 +9,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import metrics  # noqa: E402  (the study puts scripts/study on the path)
+
 STYLE = {
     "mitsuba": dict(color="black", marker="s", ls="-", lw=2),
     "nee": dict(color="tab:blue", marker="o", lw=2),
-    "nee cosine": dict(color="tab:cyan", marker="o", ls="--"),
+    "nee plain": dict(color="tab:cyan", marker="o", ls="--"),
+    "nee M1": dict(color="tab:blue", marker=".", ls=":"),
     "nee K2": dict(color="tab:blue", marker="s", ls="--"),
     "nee K3": dict(color="navy", marker="^", ls=":"),
     "mis": dict(color="teal", marker="h", ls="-"),
@@ -146,7 +149,7 @@ def plot_summary(J, path):
     for ax, name in zip(axs[0], names):
         S = J["scenes"][name]
         sub = {"gather": {k: v for k, v in S["gather"].items()
-                          if k in ("nee", "nee cosine", "nee K2", "nee K3", "mis", "links B")},
+                          if k in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "mis", "links B")},
                "mitsuba": S["mitsuba"], "reference": S["reference"]}
         _curves_axes(ax, sub, "wall_s", True, name)
         ax.set_xlabel("wall time, end to end [s]")
@@ -295,7 +298,7 @@ def update_readme(J, out, src):
          "| scene | setting | 64 spp: rel. RMSE | mean/ref | worst 1% share | time | time to 2% |",
          "|---|---|---|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee cosine", "nee K2", "nee K3", "mis", "links B", "mitsuba"):
+        for label in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "mis", "links B", "mitsuba"):
             pts = S["mitsuba"] if label == "mitsuba" else S["gather"].get(label, [])
             p = next((q for q in pts if q["spp"] == 64), None)
             if not p:
@@ -305,6 +308,17 @@ def update_readme(J, out, src):
             L.append("| %s | %s | %s | %.4f | %.2f | %s | %s |" % (
                 name, "Mitsuba path tracer" if label == "mitsuba" else label, pct(p["rel_rmse"]), p["mean_ratio"],
                 p["worst1_share"], secs(p["wall_s"]), reach))
+    L += ["", "Equal time end to end against the paper's NEE (`nee plain`: `--guide 0 --indirect-samples 1`): "
+          "the MSE (the references' noise removed) of each setting, interpolated log-log at the times of "
+          "`nee plain`'s runs at 64 and 256 spp, over `nee plain`'s:", "",
+          "| scene | setting | at 64 spp's time | at 256 spp's time |", "|---|---|---|---|"]
+    for name, S in J["scenes"].items():
+        for label in ("nee", "nee M1", "mis"):
+            r = {q["spp"]: q for q in metrics.equal_time_mse(S, label)}
+            if not r:
+                continue
+            L.append("| %s | %s | %s | %s |" % (name, label, *(
+                "%.2f (%s)" % (r[n]["ratio"], secs(r[n]["wall_s"])) if n in r else "–" for n in (64, 256))))
     L += ["", "![RadGather vs Mitsuba](Benchmarks/results/study.png)", "", END]
     path = os.path.join(src, "README.md")
     with open(path) as f:

@@ -42,7 +42,10 @@ GATHER = [
     # label, radgather render arguments, highest spp (full mode)
     ("hemisphere", ["--estimator", "hemisphere"], 256),
     ("nee", ["--estimator", "nee"], 1024),
-    ("nee cosine", ["--estimator", "nee", "--guide", "0"], 256),  # before the guided hemisphere
+    # the paper's NEE: the cosine hemisphere, one sample of it per gather sample
+    ("nee plain", ["--estimator", "nee", "--guide", "0", "--indirect-samples", "1"], 256),
+    # the default before 2026-12-22: guided, one hemisphere sample per gather sample
+    ("nee M1", ["--estimator", "nee", "--indirect-samples", "1"], 256),
     ("nee K2", ["--estimator", "nee", "--bounces", "2"], 256),
     ("nee K3", ["--estimator", "nee", "--bounces", "3"], 64),
     ("mis", ["--estimator", "mis"], 256),

@@ -270,6 +270,48 @@ TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
   }
 }
 
+// nee's hemisphere samples per gather sample (GatherOptions::indirectSamples) take strata of
+// their own: with M of them, a pixel's N samples draw M N stratified directions. Refining each
+// of N strata into M never raises the variance of jittered sampling, so the pixel mean's
+// variance is at most 1/M of one sample's at the same N, where all the variance is the
+// hemisphere's: the ceiling of a grey box lit by a lamp just under it, facing down (no direct
+// light reaches the ceiling). Identical pairs would give a ratio near 1, and M independent
+// pairs (not stratified over the pixel) more than 1/M.
+TEST(Gather, IndirectSamplesAreStratifiedOverAPixel) {
+  Scene sc;
+  const int grey = addMaterial(sc, RGB(0.5), RGB(0.0), "grey");
+  const int lamp = addMaterial(sc, RGB(0.0), RGB(5.0), "lamp");
+  const int mats[6] = {grey, grey, grey, grey, grey, grey};
+  sc = closedBox(1.0, Vec3(0.0), mats, sc);
+  const Vec3 below(0.5, 0.0, 0.5);
+  addQuad(sc, Vec3(0.3, 0.999, 0.3), Vec3(0.7, 0.999, 0.3), Vec3(0.7, 0.999, 0.7), Vec3(0.3, 0.999, 0.7), lamp, &below);
+  PatchMesh mesh = meshScene(sc);
+  RadiositySolver s(mesh, patchLevelFurnaceOptions());
+  s.solve();
+  double var[2] = {0, 0};
+  const int counts[2] = {1, 4};
+  for (int m = 0; m < 2; ++m) {
+    Image img[2];
+    for (int k = 0; k < 2; ++k) {
+      GatherOptions o = opts("nee");
+      o.guide = 0;
+      o.indirectSamples = counts[m];
+      o.camera = lookAt(Vec3(0.2, 0.5, 0.2), Vec3(0.2, 1.0, 0.2), Vec3(0, 0, 1), 20);  // ceiling only
+      o.width = o.height = 32;
+      o.spp = 16;
+      o.seed = 1 + k;
+      img[k] = Gatherer(s, o).render();
+    }
+    for (size_t i = 0; i < img[0].rgb.size(); ++i) {
+      const double d = double(img[0].rgb[i]) - img[1].rgb[i];
+      var[m] += 0.5 * d * d;
+    }
+  }
+  ASSERT_GT(var[0], 0);
+  if (getenv("RG_VERBOSE")) printf("variance with 4 hemisphere samples / with 1: %.3f\n", var[1] / var[0]);
+  EXPECT_LT(var[1] / var[0], 0.25);
+}
+
 // nee's control variate (GatherOptions::controlTerms): g is L_j - Le_j of the control link j's
 // source over its solid angle, found at a hit by the one link that carries it. At leaves all over
 // the Cornell box, the cosine-hemisphere estimate of pi g at the hits must equal the analytic
@@ -654,10 +696,11 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   auto render = [&](const RadiositySolution& sol, const std::string& e, Method m, ColourMode c, int spp, int K,
                     uint64_t seed, int maxRejection = 16, int candidates = 0, int control = 0,
                     double areaBeyond = GatherOptions().lightAreaBeyond, double guide = GatherOptions().guide,
-                    double guideFloor = GatherOptions().guideFloor) {
+                    double guideFloor = GatherOptions().guideFloor, int indirect = GatherOptions().indirectSamples) {
     GatherOptions o = opts(e, m, c);
     o.guide = guide;
     o.guideFloor = guideFloor;
+    o.indirectSamples = indirect;
     o.maxRejection = maxRejection;
     o.linkCandidates = candidates;
     o.controlTerms = control;
@@ -681,9 +724,10 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // One seed for all: the camera samples (64 per pixel) are then the same in every image, and
   // the pixel-footprint noise (the edges of the lights) cancels in the differences. The gather
   // draws differ, so each difference still has its estimator's own noise, which sd(d) measures.
-  // Its hemisphere is the cosine one (guide 0): the guided one draws on grids of its own.
+  // Its hemisphere is the cosine one (guide 0) with one sample (the paper's NEE): the guided
+  // one draws on grids of its own, and several hemisphere samples on strata of their own.
   const Image ref = render(s.solution(), "nee", Method::B, ColourMode::Sum, 64, 1, 7, 16, 0, 0,
-                           GatherOptions().lightAreaBeyond, 0.0);
+                           GatherOptions().lightAreaBeyond, 0.0, GatherOptions().guideFloor, 1);
   // Gather samples per camera sample K: 1 or 4 (K shares the camera ray and the samplers); the
   // hemisphere, far noisier, 16. Not
   // here: formfactors, which
@@ -700,11 +744,15 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
   // beyond 2 radii), with and without shared hits.
   // nee's guided hemisphere (the default, GatherOptions::guide) at K = 1 and 4, and with 20
   // times the default's rays (larger grids, finer regions) and a tenth of its floor.
+  // nee's hemisphere samples per gather sample (indirectSamples): the default (4) in every nee
+  // row, and 1 and 7 (a count whose strata are not a square grid) with the guide.
   struct Cfg {
     std::string e; Method m; ColourMode c; int spp, K, maxRejection = 16, candidates = 0, control = 0;
     double areaBeyond = GatherOptions().lightAreaBeyond;
     double guide = GatherOptions().guide, guideFloor = GatherOptions().guideFloor;
+    int indirect = GatherOptions().indirectSamples;
   };
+  const double kGuide = GatherOptions().guide, kFloor = GatherOptions().guideFloor;
   const double kArea = GatherOptions().lightAreaBeyond;
   const Cfg cfgs[] = {
       {"nee", Method::B, ColourMode::Sum, 64, 1}, {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 0, kArea, 2.0, 0.025},
@@ -718,15 +766,17 @@ void expectImageMeansAgree(const PatchMesh& mesh, const Camera& cam, int size,
       {"links", Method::C, ColourMode::Sum, 64, 4},     {"hemisphere", Method::B, ColourMode::Sum, 64, 16},
       {"nee", Method::B, ColourMode::Sum, 64, 4},     {"mis", Method::B, ColourMode::Balance, 64, 1},
       {"mis", Method::B, ColourMode::Sum, 64, 4},
+      {"nee", Method::B, ColourMode::Sum, 64, 1, 16, 0, 0, kArea, kGuide, kFloor, 1},
+      {"nee", Method::B, ColourMode::Sum, 64, 4, 16, 0, 0, kArea, kGuide, kFloor, 7},
   };
   for (const Cfg& c : cfgs) {
     Image img = render(s.solution(), c.e, c.m, c.c, c.spp, c.K, 7, c.maxRejection, c.candidates, c.control,
-                       c.areaBeyond, c.guide, c.guideFloor);
+                       c.areaBeyond, c.guide, c.guideFloor, c.indirect);
     const Agreement a = compareImages(img, ref);
     if (getenv("RG_VERBOSE"))
-      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d area>%g guide %g: mean %+.4f%% +- %.4f%% (z %+.2f)\n",
+      printf("%-12s %s %-8s K=%d tries=%d M=%d cv=%d area>%g guide %g indirect %d: mean %+.4f%% +- %.4f%% (z %+.2f)\n",
              c.e.c_str(), methodName(c.m), colourName(c.c), c.K, c.maxRejection, c.candidates, c.control,
-             c.areaBeyond, c.guide, 100 * a.relDiff, 100 * a.relSe, a.z);
+             c.areaBeyond, c.guide, c.indirect, 100 * a.relDiff, 100 * a.relSe, a.z);
     // 4.5 standard errors: a false failure has probability 7e-6 per comparison.
     EXPECT_LT(std::abs(a.z), 4.5) << c.e << " " << methodName(c.m) << " " << colourName(c.c) << " K=" << c.K
                                   << ": image mean off by " << 100 * a.relDiff << "% +- " << 100 * a.relSe << "%";
