@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -535,7 +536,10 @@ LoadedSolution readSolution(const std::string& path) {
   };
   fill(schema::kReceiver, [&](Link& l, const std::vector<double>& v, size_t i) { l.receiver = intValue(lp, schema::kReceiver, v, i); });
   fill(schema::kSource, [&](Link& l, const std::vector<double>& v, size_t i) { l.source = intValue(lp, schema::kSource, v, i); });
-  fill(schema::kFormFactor, [](Link& l, const std::vector<double>& v, size_t i) { l.F = v[i]; });
+  // Out of float's range (the store's type) is not finite: restore() refuses it by name.
+  fill(schema::kFormFactor, [](Link& l, const std::vector<double>& v, size_t i) {
+    l.F = std::abs(v[i]) <= std::numeric_limits<float>::max() ? float(v[i]) : std::numeric_limits<float>::infinity();
+  });
   fill(schema::kFormFactorSpread, [](Link& l, const std::vector<double>& v, size_t i) { l.Fspread = float(v[i]); });
   fill(schema::kVisibility, [](Link& l, const std::vector<double>& v, size_t i) { l.vis = float(v[i]); });
   fill(schema::kVisClass, [&](Link& l, const std::vector<double>& v, size_t i) {

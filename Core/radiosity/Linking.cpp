@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_for.h>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -157,8 +158,8 @@ void RadiositySolver::evaluateClusterLink(Link& l) const {
       [&](double s1, double s2, Vec3& n) { return samplePoint(l.source, s1, s2, n, py); },
       [&](bool v) { countExposure(px, py, v); });
   l.rays = static_cast<uint8_t>(t.contrib);
-  l.F = sol_.endpointArea(l.source) * t.g / (kPi * t.pairs);
-  if (!std::isfinite(l.F)) l.F = 0;
+  const double F = sol_.endpointArea(l.source) * t.g / (kPi * t.pairs);
+  l.F = std::isfinite(F) && F < std::numeric_limits<float>::max() ? float(F) : 0.f;
   l.vis = t.g > 0 ? static_cast<float>(t.gVisible / t.g) : 0.0f;
   // Never 'full' (no shaft proves a cluster's inside empty) and never 'occluded': 16 blocked
   // rays say little about a cluster, and an occluded link is never refined. A partial link
@@ -409,7 +410,7 @@ void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, 
   // Oracle::Error weighs by what the receiver reflects (a cluster's patches: up to all of it).
   const double rhoR = opt_.oracle == RadiosityOptions::Oracle::Error && !l.toCluster()
                           ? sol_.elements_[size_t(l.receiver)].rho.maxc() : 1.0;
-  const double f = kPi * rhoR * std::max(l.F, double(l.Fspread)) * Ar;
+  const double f = kPi * rhoR * std::max(double(l.F), double(l.Fspread)) * Ar;
   // The bound on the transport: the source's brightest patch, as for any link.
   const int c = l.fromCluster() ? clusterOfRef(l.source) : -1;
   const double Lmax = c >= 0 ? sol_.clusterMaxRadiance(c) : sol_.elements_[size_t(l.source)].L.maxc();

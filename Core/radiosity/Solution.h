@@ -43,7 +43,7 @@ struct Link {
   /// by orientation: RadiositySolution::receiverShare).
   int32_t receiver = -1;
   int32_t source = -1; ///< an element, or a cluster (isClusterRef, radiosity/Cluster.h)
-  double F = 0;        ///< unoccluded form factor receiver -> source
+  float F = 0;         ///< unoccluded form factor receiver -> source (float: 24 bytes a link)
   /// Element source: max - min of the point form factor over the receiver's quadrature points.
   /// Cluster source: the form factor estimated from the cluster's projected area seen from the
   /// receiver's centroid (the refinement oracle's bound when the sampled F is small).

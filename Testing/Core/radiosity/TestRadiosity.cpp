@@ -42,8 +42,11 @@ RadiosityOptions patchLevelOptions() {
 // Furnace, uniform emission, patch-level links: a closed box with reflectance rho and emission
 // E everywhere has L = E/(1 - rho) on every element. All links of a receiver use the same
 // quadrature points, where the exact point form factors to the other faces sum to 1, so
-// closure holds to rounding and the answer is exact up to the stopping tolerance
-// (relative change 1e-14 left: < 1e-13 relative with the geometric tail rho/(1-rho)).
+// closure holds to the rounding of the link store, which keeps F as a float (24-bit mantissa):
+// the 5 links' F sum to 1 within 5 * 2^-24 = 3e-7, and L = E / (1 - rho sum F) is then within
+// rho / (1 - rho) * 3e-7 = 4.5e-7 of E / (1 - rho) relative, plus the stopping tolerance
+// (relative change 1e-14 left: < 1e-13 relative with the geometric tail rho/(1-rho)). (A patch
+// has no ancestors, so the closure correction, which is per leaf below a patch, leaves it.)
 TEST(Radiosity, FurnaceUniformEmissionPatchLevel) {
   const double rho = 0.6, E = 2.0;
   PatchMesh mesh = meshScene(uniformBox(rho, E, 3.0, Vec3(-1, 2, 5)));
@@ -52,7 +55,7 @@ TEST(Radiosity, FurnaceUniformEmissionPatchLevel) {
   ASSERT_TRUE(s.stats().converged);
   ASSERT_EQ(s.stats().elements, 6);
   for (const auto& el : s.elements())
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(el.L[c], E / (1 - rho), 1e-12 * E / (1 - rho));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(el.L[c], E / (1 - rho), 5e-7 * E / (1 - rho));
 }
 
 // Furnace, uniform emission, refined hierarchy. A leaf gathers over its own links and its
