@@ -56,6 +56,10 @@ void Gatherer::validate(const GatherOptions& o) {
     throw Error("control-terms is implemented for the nee estimator only (got " + o.estimator + ")");
   if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))
     throw Error("samples per pixel times gather samples per hit must be at most 16777216");
+  if (findEstimator(o.estimator).name == std::string("nee") &&
+      int64_t(o.spp) * o.hitSamples * o.indirectSamples > (int64_t(1) << 24))
+    throw Error("nee: samples per pixel times gather samples per hit times indirect samples must be at most "
+                "16777216 (each pixel stratifies that many direction pairs)");
   PinholeCamera check(o.camera, o.width, o.height);
   (void)check;
 }

@@ -434,6 +434,16 @@ TEST(Gather, BadOptionsAreErrors) {
   o = opts("links");
   o.hitSamples = 0;
   EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts("nee");
+  o.indirectSamples = 0;
+  EXPECT_THROW(Gatherer(s, o), Error);
+  o = opts("nee");
+  o.spp = 1 << 16;
+  o.hitSamples = 1 << 4;
+  o.indirectSamples = 1 << 5;  // 2^25 direction pairs a pixel: refused, not overflowed
+  EXPECT_THROW(Gatherer(s, o), Error);
+  o.estimator = "links";  // which takes one pair a sample
+  EXPECT_NO_THROW(Gatherer::validate(o));
   EXPECT_THROW(findEstimator("nope"), Error);
   EXPECT_THROW(parseMethod("E"), Error);
   EXPECT_EQ(parseMethod("c"), Method::C);
