@@ -227,6 +227,20 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   }
 }
 
+// A closed unit box, its floor of reflectance `floor` and its other faces `walls`, lit by a
+// 0.4 x 0.4 lamp just under the ceiling, facing down.
+Scene boxWithCeilingLamp(const RGB& walls, const RGB& floor) {
+  Scene sc;
+  const int w = addMaterial(sc, walls, RGB(0.0), "walls");
+  const int f = addMaterial(sc, floor, RGB(0.0), "floor");
+  const int lamp = addMaterial(sc, RGB(0.0), RGB(5.0), "lamp");
+  const int mats[6] = {w, w, f, w, w, w};
+  sc = closedBox(1.0, Vec3(0.0), mats, sc);
+  const Vec3 below(0.5, 0.0, 0.5);
+  addQuad(sc, Vec3(0.3, 0.999, 0.3), Vec3(0.7, 0.999, 0.3), Vec3(0.7, 0.999, 0.7), Vec3(0.3, 0.999, 0.7), lamp, &below);
+  return sc;
+}
+
 // The emitter samples of a pixel are stratified (TileRenderer: a pair of their own). A floor
 // (rho 0.5) under a square lamp in an otherwise black box is lit only directly, and nothing
 // occludes it, so nee's pixel estimate is a smooth light-sampling integral. Independent samples
@@ -236,15 +250,7 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
 // with the lamp sampled by area (lightAreaBeyond 2: the floor is 3.5 lamp radii away or more),
 // whose parallelogram map keeps the pair's strata.
 TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
-  Scene sc;
-  const int black = addMaterial(sc, RGB(0.0), RGB(0.0), "black");
-  const int floor = addMaterial(sc, RGB(0.5), RGB(0.0), "floor");
-  const int lamp = addMaterial(sc, RGB(0.0), RGB(5.0), "lamp");
-  const int mats[6] = {black, black, floor, black, black, black};
-  sc = closedBox(1.0, Vec3(0.0), mats, sc);
-  const Vec3 below(0.5, 0.0, 0.5);
-  addQuad(sc, Vec3(0.3, 0.999, 0.3), Vec3(0.7, 0.999, 0.3), Vec3(0.7, 0.999, 0.7), Vec3(0.3, 0.999, 0.7), lamp, &below);
-  PatchMesh mesh = meshScene(sc);
+  PatchMesh mesh = meshScene(boxWithCeilingLamp(RGB(0.0), RGB(0.5)));
   RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
   for (const double areaBeyond : {0.0, 2.0}) {
@@ -278,14 +284,7 @@ TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
 // light reaches the ceiling). Identical pairs would give a ratio near 1, and M independent
 // pairs (not stratified over the pixel) more than 1/M.
 TEST(Gather, IndirectSamplesAreStratifiedOverAPixel) {
-  Scene sc;
-  const int grey = addMaterial(sc, RGB(0.5), RGB(0.0), "grey");
-  const int lamp = addMaterial(sc, RGB(0.0), RGB(5.0), "lamp");
-  const int mats[6] = {grey, grey, grey, grey, grey, grey};
-  sc = closedBox(1.0, Vec3(0.0), mats, sc);
-  const Vec3 below(0.5, 0.0, 0.5);
-  addQuad(sc, Vec3(0.3, 0.999, 0.3), Vec3(0.7, 0.999, 0.3), Vec3(0.7, 0.999, 0.7), Vec3(0.3, 0.999, 0.7), lamp, &below);
-  PatchMesh mesh = meshScene(sc);
+  PatchMesh mesh = meshScene(boxWithCeilingLamp(RGB(0.5), RGB(0.5)));
   RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
   double var[2] = {0, 0};
