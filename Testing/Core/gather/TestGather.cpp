@@ -227,6 +227,25 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   }
 }
 
+// The variance of a pixel's mean, summed over pixels and channels, from the images of seeds 1
+// and 2 (half their squared difference); *iid: the same from the images' per-pixel standard
+// errors (the sample spread, as for independent samples).
+double twoSeedVariance(const RadiositySolver& s, GatherOptions o, double* iid = nullptr) {
+  Image img[2];
+  for (int k = 0; k < 2; ++k) {
+    o.seed = 1 + k;
+    img[k] = Gatherer(s, o).render();
+  }
+  double v = 0, p = 0;
+  for (size_t i = 0; i < img[0].rgb.size(); ++i) {
+    const double d = double(img[0].rgb[i]) - img[1].rgb[i];
+    v += 0.5 * d * d;
+    p += 0.5 * (double(img[0].stdErr[i]) * img[0].stdErr[i] + double(img[1].stdErr[i]) * img[1].stdErr[i]);
+  }
+  if (iid) *iid = p;
+  return v;
+}
+
 // A closed unit box, its floor of reflectance `floor` and its other faces `walls`, lit by a
 // 0.4 x 0.4 lamp just under the ceiling, facing down.
 Scene boxWithCeilingLamp(const RGB& walls, const RGB& floor) {
@@ -254,22 +273,13 @@ TEST(Gather, EmitterSamplesAreStratifiedOverAPixel) {
   RadiositySolver s(mesh, patchLevelFurnaceOptions());
   s.solve();
   for (const double areaBeyond : {0.0, 2.0}) {
-    double measured = 0, predicted = 0;
-    Image img[2];
-    for (int k = 0; k < 2; ++k) {
-      GatherOptions o = opts("nee");
-      o.lightAreaBeyond = areaBeyond;
-      o.camera = lookAt(Vec3(0.5, 0.8, 0.5), Vec3(0.5, 0.0, 0.5), Vec3(0, 0, 1), 40);
-      o.width = o.height = 32;
-      o.spp = 64;
-      o.seed = 1 + k;
-      img[k] = Gatherer(s, o).render();
-    }
-    for (size_t i = 0; i < img[0].rgb.size(); ++i) {
-      const double d = double(img[0].rgb[i]) - img[1].rgb[i];
-      measured += 0.5 * d * d;
-      predicted += 0.5 * (double(img[0].stdErr[i]) * img[0].stdErr[i] + double(img[1].stdErr[i]) * img[1].stdErr[i]);
-    }
+    GatherOptions o = opts("nee");
+    o.lightAreaBeyond = areaBeyond;
+    o.camera = lookAt(Vec3(0.5, 0.8, 0.5), Vec3(0.5, 0.0, 0.5), Vec3(0, 0, 1), 40);
+    o.width = o.height = 32;
+    o.spp = 64;
+    double predicted = 0;
+    const double measured = twoSeedVariance(s, o, &predicted);
     ASSERT_GT(predicted, 0);
     if (getenv("RG_VERBOSE")) printf("area beyond %g: measured / iid variance %.3f\n", areaBeyond, measured / predicted);
     EXPECT_LT(measured / predicted, 0.5) << "lightAreaBeyond " << areaBeyond;
@@ -290,21 +300,13 @@ TEST(Gather, IndirectSamplesAreStratifiedOverAPixel) {
   double var[2] = {0, 0};
   const int counts[2] = {1, 4};
   for (int m = 0; m < 2; ++m) {
-    Image img[2];
-    for (int k = 0; k < 2; ++k) {
-      GatherOptions o = opts("nee");
-      o.guide = 0;
-      o.indirectSamples = counts[m];
-      o.camera = lookAt(Vec3(0.2, 0.5, 0.2), Vec3(0.2, 1.0, 0.2), Vec3(0, 0, 1), 20);  // ceiling only
-      o.width = o.height = 32;
-      o.spp = 16;
-      o.seed = 1 + k;
-      img[k] = Gatherer(s, o).render();
-    }
-    for (size_t i = 0; i < img[0].rgb.size(); ++i) {
-      const double d = double(img[0].rgb[i]) - img[1].rgb[i];
-      var[m] += 0.5 * d * d;
-    }
+    GatherOptions o = opts("nee");
+    o.guide = 0;
+    o.indirectSamples = counts[m];
+    o.camera = lookAt(Vec3(0.2, 0.5, 0.2), Vec3(0.2, 1.0, 0.2), Vec3(0, 0, 1), 20);  // ceiling only
+    o.width = o.height = 32;
+    o.spp = 16;
+    var[m] = twoSeedVariance(s, o);
   }
   ASSERT_GT(var[0], 0);
   if (getenv("RG_VERBOSE")) printf("variance with 4 hemisphere samples / with 1: %.3f\n", var[1] / var[0]);
