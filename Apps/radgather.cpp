@@ -141,14 +141,12 @@ void printWarnings(const rg::Scene& scene) {
 // What the mesher dropped that changes the scene's light, not only its shape.
 void printMeshWarnings(const rg::Scene& scene, const rg::PatchMesh& mesh) {
   const rg::MeshReport& r = mesh.report;
-  if (r.droppedDuplicate == 0) return;
-  auto line = [&](int f) { return f >= 0 && size_t(f) < scene.faces.size() ? scene.faces[size_t(f)].sourceLine : 0; };
-  std::fprintf(stderr,
-               "radgather: warning: %d faces repeat an earlier face (the same vertices in the same order) and "
-               "were dropped; the first, input face %d (line %d), repeats face %d (line %d). An object included "
-               "twice would count its light twice.\n",
-               r.droppedDuplicate, r.firstDuplicate, line(r.firstDuplicate), r.firstDuplicateOf,
-               line(r.firstDuplicateOf));
+  auto face = [&](int f) {
+    const int line = f >= 0 && size_t(f) < scene.faces.size() ? scene.faces[size_t(f)].sourceLine : 0;
+    return "input face " + std::to_string(f) + " (line " + std::to_string(line) + ")";
+  };
+  const std::string w = rg::duplicateFacesWarning(r, face(r.firstDuplicate), face(r.firstDuplicateOf));
+  if (!w.empty()) std::fprintf(stderr, "radgather: warning: %s\n", w.c_str());
 }
 
 void loadAndSolve(CommonArgs& a, ProgressLine& progress, Solved& s,

@@ -2,6 +2,7 @@
 // Patch meshing: input polygons of any shape become planar triangles and convex quads.
 #include "geometry/Geometry.h"
 #include "scene/Scene.h"
+#include <string>
 #include <vector>
 
 namespace rg {
@@ -38,6 +39,16 @@ struct MeshReport {
   int contactEdges = 0;        ///< segments cut into them (the edges, clipped to each face)
   int patches = 0, triangles = 0, quads = 0;
 };
+
+/// The warning for the faces dropped as repeats (MeshReport::droppedDuplicate), one text for the
+/// command line and the filters; `first` and `firstOf` name the first repeating face and the face
+/// it repeats in the caller's terms (an input face and its line, a VTK cell). Empty: none dropped.
+inline std::string duplicateFacesWarning(const MeshReport& r, const std::string& first, const std::string& firstOf) {
+  if (r.droppedDuplicate == 0) return {};
+  return std::to_string(r.droppedDuplicate) +
+         " faces repeat an earlier face (the same vertices in the same order) and were dropped; the first, " + first +
+         ", repeats " + firstOf + ". An object included twice would count its light twice.";
+}
 
 struct PatchMesh {
   std::vector<Patch> patches;

@@ -55,11 +55,10 @@ int vtkRGMesher::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     addCount(fd, "DroppedDuplicate", mesh.report.droppedDuplicate);
     if (mesh.report.droppedDuplicate > 0)
     {
-      vtkWarningMacro(<< mesh.report.droppedDuplicate
-                      << " faces repeat an earlier face (the same vertices in the same order) and were dropped; "
-                         "the first, input cell "
-                      << cellIds[size_t(mesh.report.firstDuplicate)] << ", repeats cell "
-                      << cellIds[size_t(mesh.report.firstDuplicateOf)]);
+      const std::string w = rg::duplicateFacesWarning(mesh.report,
+        "input cell " + std::to_string(cellIds[size_t(mesh.report.firstDuplicate)]),
+        "cell " + std::to_string(cellIds[size_t(mesh.report.firstDuplicateOf)]));
+      vtkWarningMacro(<< w);
     }
     addCount(fd, "Triangulated", mesh.report.triangulated);
     addCount(fd, "Imprinted", mesh.report.imprinted);

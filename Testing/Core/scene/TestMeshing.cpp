@@ -97,6 +97,10 @@ TEST(Meshing, RepeatedFacesAreDroppedAndCounted) {
   EXPECT_EQ(m.report.droppedDuplicate, 6);
   EXPECT_EQ(m.report.firstDuplicate, 6);
   EXPECT_EQ(m.report.firstDuplicateOf, 0);
+  // The one warning text (the command line's and the filter's) names the count and both faces.
+  EXPECT_EQ(duplicateFacesWarning(m.report, "face 6", "face 0"),
+            "6 faces repeat an earlier face (the same vertices in the same order) and were dropped; the first, "
+            "face 6, repeats face 0. An object included twice would count its light twice.");
   ASSERT_EQ(m.patches.size(), 7u);
   EXPECT_EQ(m.patches.back().sourceFace, 12);
   EXPECT_LT(glm::dot(m.patches.back().normal, m.patches[0].normal), -0.999);
@@ -105,6 +109,7 @@ TEST(Meshing, RepeatedFacesAreDroppedAndCounted) {
   // from the origin, every index overflowed to the same value and five of the six faces went).
   const PatchMesh far = meshScene(uniformBox(0.5, 1.0, 1e-3, Vec3(1e10, -1e10, 1e10)));
   EXPECT_EQ(far.report.droppedDuplicate, 0);
+  EXPECT_EQ(duplicateFacesWarning(far.report, "a", "b"), "");
   EXPECT_EQ(far.patches.size(), 6u);
 }
 
