@@ -48,16 +48,16 @@ Vec3 PinholeCamera::direction(double px, double py) const {
 void Gatherer::validate(const GatherOptions& o) {
   rg::validate(o);  // the option table's ranges and choices (Options.h)
   if (o.tile < 1) throw Error("tile size must be >= 1");
-  if (o.bounces > 1 && findEstimator(o.estimator).name != std::string("nee"))
+  const bool nee = findEstimator(o.estimator).name == std::string("nee");
+  if (o.bounces > 1 && !nee)
     throw Error("bounces > 1 is implemented for the nee estimator only (got " + o.estimator + ")");
-  if (o.nearFactor > 0 && findEstimator(o.estimator).name != std::string("nee"))
+  if (o.nearFactor > 0 && !nee)
     throw Error("near-factor is implemented for the nee estimator only (got " + o.estimator + ")");
-  if (o.controlTerms > 0 && findEstimator(o.estimator).name != std::string("nee"))
+  if (o.controlTerms > 0 && !nee)
     throw Error("control-terms is implemented for the nee estimator only (got " + o.estimator + ")");
   if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))
     throw Error("samples per pixel times gather samples per hit must be at most 16777216");
-  if (findEstimator(o.estimator).name == std::string("nee") &&
-      int64_t(o.spp) * o.hitSamples * o.indirectSamples > (int64_t(1) << 24))
+  if (nee && int64_t(o.spp) * o.hitSamples * o.indirectSamples > (int64_t(1) << 24))
     throw Error("nee: samples per pixel times gather samples per hit times indirect samples must be at most "
                 "16777216 (each pixel stratifies that many direction pairs)");
   PinholeCamera check(o.camera, o.width, o.height);

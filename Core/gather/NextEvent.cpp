@@ -73,7 +73,6 @@ private:
     return cv + k_.indirectRadiance(q.leaf) * (kPi * inv);
   }
 
-private:
   // Whether the hit q, on element e, is close enough to p that L~ = e.L is read from too near
   // (GatherOptions::nearFactor).
   bool near(const GatherPoint& p, const GatherPoint& q, const Element& e) const {

@@ -122,21 +122,14 @@ def interp_loglog(xs, ys, x):
 
 def equal_time_mse(S, label, base="nee plain"):
     """At each of `base`'s runs, the MSE of `label` at the same end-to-end time over base's:
-    log(rel_rmse_c) interpolated linearly in log(wall time) between label's runs (no
-    extrapolation: times outside label's runs are left out). A list of {spp, wall_s, ratio}
-    (base's spp and time)."""
-    b = sorted(S["gather"].get(base, []), key=lambda q: q["wall_s"])
-    x = sorted(S["gather"].get(label, []), key=lambda q: q["wall_s"])
+    label's rel_rmse_c on its log-log polyline over wall time (interp_loglog; times outside
+    label's runs are left out). A list of {spp, wall_s, ratio} (base's spp and time)."""
+    x = S["gather"].get(label, [])
+    times = [q["wall_s"] for q in x]
+    errs = [max(q["rel_rmse_c"], 1e-6) for q in x]
     out = []
-    if len(x) < 2:
-        return out
-    lt = [math.log(q["wall_s"]) for q in x]
-    le = [math.log(max(q["rel_rmse_c"], 1e-6)) for q in x]
-    for p in b:
-        t = math.log(p["wall_s"])
-        if not lt[0] <= t <= lt[-1]:
-            continue
-        e = float(np.interp(t, lt, le))
-        out.append({"spp": p["spp"], "wall_s": p["wall_s"],
-                    "ratio": (math.exp(e) / max(p["rel_rmse_c"], 1e-6)) ** 2})
+    for p in sorted(S["gather"].get(base, []), key=lambda q: q["wall_s"]):
+        e = interp_loglog(times, errs, p["wall_s"])
+        if e is not None:
+            out.append({"spp": p["spp"], "wall_s": p["wall_s"], "ratio": (e / max(p["rel_rmse_c"], 1e-6)) ** 2})
     return out
