@@ -125,6 +125,11 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
                       "of reading the solution there (0: never)",
                       0, 1e3},
            o.nearFactor);
+  v.number(OptionInfo{"unbiased", "UnbiasedProbability",
+                      "nee: probability that a hit continues the path instead of reading the solution, which then "
+                      "serves as a control variate: the image converges to the path-traced one (0: off)",
+                      0, 0.9},
+           o.unbiased);
   v.number(OptionInfo{"indirect-samples", "IndirectSamples",
                       "nee: hemisphere samples of L - Le per gather sample (the emitters are sampled once)", 1, 1024},
            o.indirectSamples);

@@ -53,6 +53,8 @@ void Gatherer::validate(const GatherOptions& o) {
     throw Error("bounces > 1 is implemented for the nee estimator only (got " + o.estimator + ")");
   if (o.nearFactor > 0 && !nee)
     throw Error("near-factor is implemented for the nee estimator only (got " + o.estimator + ")");
+  if (o.unbiased > 0 && !nee)
+    throw Error("unbiased is implemented for the nee estimator only (got " + o.estimator + ")");
   if (o.controlTerms > 0 && !nee)
     throw Error("control-terms is implemented for the nee estimator only (got " + o.estimator + ")");
   if (int64_t(o.spp) * o.hitSamples > (int64_t(1) << 24))

@@ -80,6 +80,16 @@ struct GatherOptions {
   /// 0: never.
   double nearFactor = 0;
   static constexpr int kMaxNearBounces = 2;
+  /// nee: the unbiased gather. At each hit where the gather would read L~, it instead
+  /// continues the path with this probability P (one more nee bounce, whose own hit is treated
+  /// alike) and L~ serves as a control variate: T pi L~r (1 - 1/P) + the continued estimate / P.
+  /// The expectation no longer depends on L~, so the image converges to the path-traced one
+  /// (Mitsuba's) and the radiosity solution's bias floor is gone, at the price of the
+  /// correction's variance, which grows as the solution's error and 1/P. 0 (the default): the
+  /// final gather reads L~. A path stops continuing after kMaxUnbiasedBounces bounces (P^200
+  /// of a bias at P = 0.9: 7e-10).
+  double unbiased = 0;
+  static constexpr int kMaxUnbiasedBounces = 200;
   /// nee: control variates for the hemisphere sample of L~ - L~e. Each leaf's table marks up
   /// to this many of its fully visible links, those carrying the most indirect light first;
   /// their sources' average L - Le, integrated analytically over their solid angles (Lambert,

@@ -13,7 +13,7 @@ class NextEvent final : public IrradianceEstimator {
 public:
   NextEvent(const GatherKernel& k, const GatherOptions& o)
       : k_(k), direct_(k, o.neeSumLimit, o.lightAreaBeyond), bounces_(o.bounces), near2_(o.nearFactor * o.nearFactor),
-        control_(o.controlTerms > 0), indirect_(o.indirectSamples) {
+        control_(o.controlTerms > 0), indirect_(o.indirectSamples), unbiased_(o.unbiased) {
     if (o.guide > 0) guide_ = std::make_unique<HemisphereGuide>(k, o.guide, o.guideCells, o.guideFloor, o.seed);
   }
 
@@ -26,7 +26,7 @@ public:
 
   RGB irradiance(const GatherPoint& p, SampleContext& c) const override {
     RGB direct = direct_.estimate(p, c);
-    if (bounces_ <= 1 && near2_ <= 0 && !control_ && !guide_ && indirect_ == 1)
+    if (bounces_ <= 1 && near2_ <= 0 && unbiased_ <= 0 && !control_ && !guide_ && indirect_ == 1)
       return direct + k_.cosineGather(p, c, true);
     // With control variates: + integral of g cos dw (exact) - pi g(y) at each hit, g constant
     // on the solid angle of each control link (GatherKernel::controlIntegral).
@@ -65,12 +65,32 @@ private:
     RGB cv(0.0);
     if (tb) cv = k_.controlValue(*tb, hit ? q.leaf : -1) * (-kPi * inv);
     if (!hit) return cv;
-    if (bounces_ > 1 || near2_ > 0) {
+    if (bounces_ > 1 || near2_ > 0 || unbiased_ > 0) {
       const Element& e = k_.elements()[q.leaf];
       if (bounces_ > 1) return cv + further(q, e.rho * inv, 2, 0, c);
       if (near(p, q, e)) return cv + further(q, e.rho * inv, 2, 1, c);
+      return cv + readOrContinue(q, e, RGB(inv), 1, 0, c);
     }
     return cv + k_.indirectRadiance(q.leaf) * (kPi * inv);
+  }
+
+  // T pi (L - Le)(r) at a hit r on element e, reached with throughput T after `depth` bounces
+  // (`extra` of them near ones): read from L~, or (GatherOptions::unbiased) with probability p
+  // estimated by one more bounce with L~ as its control variate,
+  //   T pi L~r (1 - 1/p) + further(r, T rho_r / p),
+  // whose expectation is T pi (L - Le)(r) whatever L~ is. Unbiased recursively, since
+  // further() reads its own last hit through here. p is P where the gather would have read L~,
+  // and at least rho_r (max channel) at the hits of a continued path: there the weight rho_r / p
+  // is at most 1, so the second moment shrinks by rho_r a bounce (with P alone it would grow
+  // by rho_r^2 / P, without bound for P <= rho^2). A path continues kMaxUnbiasedBounces at most.
+  RGB readOrContinue(const GatherPoint& r, const Element& e, const RGB& T, int depth, int extra,
+                     SampleContext& c) const {
+    const RGB read = T * (e.L - e.Le) * kPi;
+    if (unbiased_ <= 0 || depth >= GatherOptions::kMaxUnbiasedBounces) return read;
+    const bool continued = depth > bounces_ + extra;
+    const double p = continued ? std::max(unbiased_, std::min(1.0, e.rho.maxc())) : unbiased_;
+    if (p < 1 && c.rng.uniform() >= p) return read;
+    return read * (1.0 - 1.0 / p) + further(r, T * e.rho * (1.0 / p), depth + 1, extra, c);
   }
 
   // Whether the hit q, on element e, is close enough to p that L~ = e.L is read from too near
@@ -96,7 +116,7 @@ private:
     if (depth < bounces_) return sum + further(r, T * e.rho, depth + 1, extra, c);
     if (extra < GatherOptions::kMaxNearBounces && near(q, r, e))
       return sum + further(r, T * e.rho, depth + 1, extra + 1, c);
-    return sum + T * (e.L - e.Le) * kPi;
+    return sum + readOrContinue(r, e, T, depth, extra, c);
   }
 
   const GatherKernel& k_;
@@ -105,6 +125,7 @@ private:
   double near2_;
   bool control_;
   int indirect_;
+  double unbiased_;
   std::unique_ptr<HemisphereGuide> guide_;
 };
 std::unique_ptr<IrradianceEstimator> make(const GatherKernel& k, const GatherOptions& o) {

@@ -317,6 +317,14 @@
           where a constant element's average differs most from the radiance it is seen at
           (0: never).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="UnbiasedProbability" label="Unbiased Probability (NEE)"
+                            command="SetUnbiasedProbability" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="0.9"/>
+        <Documentation>Next-event estimation: the probability that a hit continues the path
+          instead of reading the radiosity solution, which then serves as a control variate. The
+          image converges to the path-traced one, free of the solution's bias, at the price of
+          more noise (0: off).</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="LightAreaBeyond" label="Light By Area Beyond (NEE, MIS)"
                             command="SetLightAreaBeyond" number_of_elements="1" default_values="2">
         <DoubleRangeDomain name="range" min="0" max="1000000"/>

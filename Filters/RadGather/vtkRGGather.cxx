@@ -163,6 +163,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.misHemisphere = this->MisHemisphere;
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
+    go.unbiased = this->UnbiasedProbability;
     go.controlTerms = this->ControlTerms;
     go.indirectSamples = this->IndirectSamples;
     go.guide = this->Guide;
@@ -216,6 +217,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
+     << indent << "UnbiasedProbability: " << this->UnbiasedProbability << "\n"
      << indent << "ControlTerms: " << this->ControlTerms << "\n"
      << indent << "IndirectSamples: " << this->IndirectSamples << "\n"
      << indent << "Guide: " << this->Guide << "\n"

@@ -160,6 +160,11 @@ public:
   /// instead of reading the radiosity solution there (0: never).
   vtkSetClampMacro(NearFactor, double, 0.0, 1000.0);
   vtkGetMacro(NearFactor, double);
+  /// nee: probability that a hit continues the path instead of reading the radiosity
+  /// solution, which then serves as a control variate: the image converges to the
+  /// path-traced one, free of the solution's bias (0: off, the default).
+  vtkSetClampMacro(UnbiasedProbability, double, 0.0, 0.9);
+  vtkGetMacro(UnbiasedProbability, double);
   /// nee, mis: sample an emitter by area, not solid angle, beyond this many of its radii
   /// (0: never; default 2).
   vtkSetClampMacro(LightAreaBeyond, double, 0.0, 1e6);
@@ -235,6 +240,7 @@ protected:
   double MisHemisphere = 0.5;
   int Bounces = 1;
   double NearFactor = 0.0;
+  double UnbiasedProbability = 0.0;
   int ControlTerms = 0;
   int IndirectSamples = 4;
   double Guide = 0.1;

@@ -126,3 +126,37 @@ def test_camera_matches_ours(tmp_path, variant):
     assert metrics.rel_rmse(ours[:, ::-1], ref, mask) > 0.5
     assert metrics.rel_rmse(ours[::-1], ref, mask) > 0.5
     assert abs(metrics.mean_ratio(ours, ref, mask) - 1) < 0.05
+
+
+def test_unbiased_gather_converges_to_mitsuba(tmp_path, variant):
+    # `--unbiased` continues paths where the one-bounce gather reads L~, with L~ as a control
+    # variate: its image mean must match Mitsuba's, however coarse the solution. At patch level
+    # (`--eps 1e30`, no refinement) the one-bounce gather's mean is off by far more than the
+    # standard errors (both measured from two independent images each: pixels independent).
+    obj = os.path.join(SRC, "Data", "cornell_box.obj")
+    d = export(obj, tmp_path / "cb")
+    mask = ~mts.emitter_mask(d, 64, 64)
+    halves = [mts.render(d, 64, 64, 1024, seed)[0] for seed in (5, 6)]
+
+    def mean_se(a, b):
+        m = 0.5 * (a + b)[mask].mean()
+        return m, np.sqrt(((a - b)[mask] ** 2).mean() / 4.0 / a[mask].size)
+
+    ref, se_ref = mean_se(*halves)
+
+    def ours(extra):
+        imgs = []
+        for seed in (1, 2):
+            out = tmp_path / ("ours%d.exr" % seed)
+            subprocess.run([CLI, "render", obj, "--size", "64", "64", "--spp", "128", "--estimator", "nee",
+                            "--eps", "1e30", "--seed", str(seed), "--out", str(out), "--png", "none", "--quiet"]
+                           + extra, check=True)
+            imgs.append(mts.read_exr(str(out)))
+        return mean_se(*imgs)
+
+    ub, se_ub = ours(["--unbiased", "0.5"])
+    one, se_one = ours([])
+    se = np.hypot(se_ref, se_ub)
+    print("mitsuba %.5f +- %.5f, unbiased %.5f +- %.5f, one-bounce %.5f +- %.5f" % (ref, se_ref, ub, se_ub, one, se_one))
+    assert abs(ub - ref) < 4 * se, (ub, ref, se)
+    assert abs(one - ref) > 10 * np.hypot(se_ref, se_one), (one, ref)

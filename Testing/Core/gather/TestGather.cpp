@@ -227,6 +227,51 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
   }
 }
 
+// The unbiased gather (GatherOptions::unbiased) must not depend on L~: on a furnace solved by
+// a sweep per solve only (two: L~ = Le (1 + rho + rho^2) = 2.625 instead of Le / (1 - rho) = 3),
+// the one-bounce nee images to Le + rho L~ (its emitters, Le, plus L~ - Le), far outside its
+// standard errors, and the unbiased gather to 3 within 5 standard errors of its image mean, at
+// P = 0.5 and 0.25.
+TEST(Gather, UnbiasedGatherIgnoresTheSolutionsError) {
+  const double rho = 0.5, Le = 1.5, expect = Le / (1 - rho);
+  MeshOptions mo;
+  mo.maxEdge = 0.25;
+  PatchMesh mesh = meshScene(uniformBox(rho, Le), mo);
+  RadiosityOptions ro = patchLevelFurnaceOptions();
+  ro.maxIterations = 1;
+  RadiositySolver s(mesh, ro);
+  s.solve();
+  const double Lt = s.elements()[0].L.r;
+  for (const auto& el : s.elements()) ASSERT_NEAR(el.L.r, Lt, 1e-3 * Lt) << "uniform";
+  ASSERT_LT(Lt, 0.9 * expect) << "the solution is to be far from converged";
+  auto mean = [&](double p, double& se) {
+    GatherOptions o = opts("nee");
+    o.width = 24;
+    o.height = 16;
+    o.spp = 64;
+    o.unbiased = p;
+    const Image img = Gatherer(s, o).render();
+    // the red channel (the furnace is grey: the three are one estimate); pixels independent
+    double m = 0, v = 0;
+    const size_t n = img.rgb.size() / 3;
+    for (size_t i = 0; i < n; ++i) {
+      m += img.rgb[3 * i];
+      v += double(img.stdErr[3 * i]) * img.stdErr[3 * i];
+    }
+    se = std::sqrt(v) / double(n);
+    return m / double(n);
+  };
+  double se;
+  const double biased = mean(0, se), seB = se;
+  EXPECT_NEAR(biased, Le + rho * Lt, 5 * se + 1e-3 * Lt);
+  EXPECT_GT(std::abs(biased - expect), 10 * se);
+  for (double p : {0.5, 0.25}) {
+    const double m = mean(p, se);
+    EXPECT_NEAR(m, expect, 5 * se) << "P = " << p;
+    std::printf("unbiased P %.2f: mean %.4f se %.4f (one-bounce %.4f se %.4f)\n", p, m, se, biased, seB);
+  }
+}
+
 // The variance of a pixel's mean, summed over pixels and channels, from the images of seeds 1
 // and 2 (half their squared difference); *iid: the same from the images' per-pixel standard
 // errors (the sample spread, as for independent samples).
@@ -445,6 +490,15 @@ TEST(Gather, BadOptionsAreErrors) {
   EXPECT_THROW(Gatherer(s, o), Error);
   o.estimator = "links";  // which takes one pair a sample
   EXPECT_NO_THROW(Gatherer::validate(o));
+  o = opts("nee");
+  for (double p : {-0.1, 0.95, std::nan("")}) {
+    o.unbiased = p;  // past 0.9 a path's expected length and variance grow without need
+    EXPECT_THROW(Gatherer::validate(o), Error) << p;
+  }
+  o.unbiased = 0.5;
+  EXPECT_NO_THROW(Gatherer::validate(o));
+  o.estimator = "links";  // the continuation is nee's
+  EXPECT_THROW(Gatherer::validate(o), Error);
   EXPECT_THROW(findEstimator("nope"), Error);
   EXPECT_THROW(parseMethod("E"), Error);
   EXPECT_EQ(parseMethod("c"), Method::C);
