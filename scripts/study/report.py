@@ -18,6 +18,7 @@ STYLE = {
     "nee M1": dict(color="tab:blue", marker=".", ls=":"),
     "nee K2": dict(color="tab:blue", marker="s", ls="--"),
     "nee K3": dict(color="navy", marker="^", ls=":"),
+    "nee unbiased": dict(color="darkgreen", marker="*", ls="-."),
     "mis": dict(color="teal", marker="h", ls="-"),
     "hemisphere": dict(color="tab:gray", marker="v"),
     "formfactors": dict(color="tab:brown", marker="x"),
@@ -149,7 +150,7 @@ def plot_summary(J, path):
     for ax, name in zip(axs[0], names):
         S = J["scenes"][name]
         sub = {"gather": {k: v for k, v in S["gather"].items()
-                          if k in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "mis", "links B")},
+                          if k in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "nee unbiased", "mis", "links B")},
                "mitsuba": S["mitsuba"], "reference": S["reference"]}
         _curves_axes(ax, sub, "wall_s", True, name)
         ax.set_xlabel("wall time, end to end [s]")
@@ -295,19 +296,21 @@ def update_readme(J, out, src):
              J["date"], m["cpu"], m["cores"], m["threads_used"], v["radgather_commit"][:12], v["mitsuba"],
              v["mitsuba_variant"], J["size"][0],
              ", ".join("%s %.2f%%" % (n, 100 * S["reference"]["noise_rel"]) for n, S in J["scenes"].items())), "",
-         "| scene | setting | 64 spp: rel. RMSE | mean/ref | worst 1% share | time | time to 2% |",
-         "|---|---|---|---|---|---|---|"]
+         "| scene | setting | 64 spp: rel. RMSE | mean/ref | worst 1% share | time | time to 2% | time to 1% |",
+         "|---|---|---|---|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "mis", "links B", "mitsuba"):
+        for label in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "nee unbiased", "mis", "links B", "mitsuba"):
             pts = S["mitsuba"] if label == "mitsuba" else S["gather"].get(label, [])
             p = next((q for q in pts if q["spp"] == 64), None)
             if not p:
                 continue
-            r = S["reach"][label]["0.02"]
-            reach = r["how"] if r["time_s"] is None else secs(r["time_s"]) + ("" if r["how"] == "measured" else " (extrap.)")
-            L.append("| %s | %s | %s | %.4f | %.2f | %s | %s |" % (
+            def reach(x):
+                r = S["reach"][label][x]
+                return r["how"] if r["time_s"] is None else secs(r["time_s"]) + (
+                    "" if r["how"] == "measured" else " (extrap.)")
+            L.append("| %s | %s | %s | %.4f | %.2f | %s | %s | %s |" % (
                 name, "Mitsuba path tracer" if label == "mitsuba" else label, pct(p["rel_rmse"]), p["mean_ratio"],
-                p["worst1_share"], secs(p["wall_s"]), reach))
+                p["worst1_share"], secs(p["wall_s"]), reach("0.02"), reach("0.01")))
     L += ["", "Equal time end to end against the paper's NEE (`nee plain`: `--guide 0 --indirect-samples 1`): "
           "the MSE (the references' noise removed) of each setting, interpolated log-log at the times of "
           "`nee plain`'s runs at 64 and 256 spp, over `nee plain`'s:", "",

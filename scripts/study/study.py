@@ -48,6 +48,8 @@ GATHER = [
     ("nee M1", ["--estimator", "nee", "--indirect-samples", "1"], 256),
     ("nee K2", ["--estimator", "nee", "--bounces", "2"], 256),
     ("nee K3", ["--estimator", "nee", "--bounces", "3"], 64),
+    # the unbiased gather: L~ as control variate of a continued path (no bias floor)
+    ("nee unbiased", ["--estimator", "nee", "--unbiased", "0.5"], 256),
     ("mis", ["--estimator", "mis"], 256),
     ("formfactors", ["--estimator", "formfactors"], 1),
     ("links A", ["--estimator", "links", "--method", "A"], 256),
@@ -425,14 +427,16 @@ class Study:
                               r["nee_render_s_per_spp"], r["wall_flat_s"]))
         default = next((r for r in sweep if r["kind"] == "eps" and abs(r["value"] - DEFAULT_EPS) < 1e-12), None)
         if default:
-            for label in ("links B", "links D", "mis", "nee K2", "nee K3"):
+            for label in ("links B", "links D", "mis", "nee K2", "nee K3", "nee unbiased"):
                 pts = curves.get(label, [])
                 if len(pts) < 2:
                     continue
                 floor, b = metrics.fit_floor([p["spp"] for p in pts], [max(p["rel_rmse_c"], 1e-6) for p in pts])
                 per_spp = float(np.median([p["time_s"]["render"] / p["spp"] for p in pts]))
-                # one-bounce gathers share the solution's floor; more bounces have their own, lower
-                f = floor if label.startswith("nee K") else max(floor, default["gather_bias_floor"])
+                # one-bounce gathers share the solution's floor; more bounces have their own, lower,
+                # and the unbiased gather none
+                f = floor if label.startswith("nee K") or label == "nee unbiased" else max(
+                    floor, default["gather_bias_floor"])
                 cands.append((label, [], f, b, per_spp, default["wall_flat_s"]))
         out = []
         for x in targets:
