@@ -82,6 +82,12 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
   v.choice(OptionInfo{"closure", "Closure",
                       "closure correction: each leaf's gather scaled by its own closure over the hierarchy's (on) or not (off)"},
            o.closure, std::vector<std::pair<std::string, Closure>>{{"off", Closure::Off}, {"on", Closure::On}});
+  using RefineOccluded = RadiosityOptions::RefineOccluded;
+  v.choice(OptionInfo{"refine-occluded", "RefineOccluded",
+                      "links whose shadow rays were all blocked: refined by the oracle at visibility 1/(rays + 2) "
+                      "(on), or never (off)"},
+           o.refineOccluded,
+           std::vector<std::pair<std::string, RefineOccluded>>{{"off", RefineOccluded::Off}, {"on", RefineOccluded::On}});
   v.number(OptionInfo{"tol", "Tolerance", "estimated relative error of the total power left to stop at", 0, 1, true}, o.tolerance);
   v.number(OptionInfo{"seed", "Seed", "random seed (the solve's and the gather's)", 0, 2147483647}, o.seed);
   v.number(OptionInfo{"threads", "Threads", "worker threads (0: all cores)", 0, 1024}, o.threads);

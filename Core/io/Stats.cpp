@@ -118,11 +118,14 @@ std::string statsJson(const SolveReport& r) {
     const RadiosityOptions& o = *r.options;
     j["options"] = {{"eps", o.eps},
                     {"patch_size", r.patchSize},
-                    {"oracle", o.oracle == RadiosityOptions::Oracle::BFA ? "bfa" : "spread"},
+                    {"oracle", o.oracle == RadiosityOptions::Oracle::BFA
+                                   ? "bfa"
+                                   : (o.oracle == RadiosityOptions::Oracle::Error ? "error" : "spread")},
                     {"clustering", o.clustering == RadiosityOptions::Clustering::On
                                        ? "on"
                                        : (o.clustering == RadiosityOptions::Clustering::Off ? "off" : "auto")},
                     {"closure", o.closure == RadiosityOptions::Closure::On ? "on" : "off"},
+                    {"refine_occluded", o.refineOccluded == RadiosityOptions::RefineOccluded::On ? "on" : "off"},
                     {"partial_refine", o.partialRefine},
                     {"cluster_oracle", o.clusterOracle == RadiosityOptions::ClusterOracle::Max ? "max" : "deviation"},
                     {"min_area_rel", o.minAreaRel},

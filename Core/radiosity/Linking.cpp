@@ -278,6 +278,13 @@ bool carries(const Link& l) { return l.F > 0 || ((l.fromCluster() || l.toCluster
 // RadiosityOptions::Oracle).
 double RadiositySolver::oracleFactor(const Link& l, const Element& r) const {
   using O = RadiosityOptions::Oracle;
+  if (l.cls == VisClass::Occluded) {
+    // All n of its rays were blocked, which bounds its visible share only loosely: Laplace's
+    // rule of succession puts it at 1/(n + 2) on average, so it is refined as a link of that
+    // visibility (RadiosityOptions::refineOccluded), though it carries nothing.
+    const double bound = l.F / (double(l.rays) + 2);
+    return opt_.oracle == O::Error ? r.rho.maxc() * bound : bound;
+  }
   switch (opt_.oracle) {
     case O::BFA: return l.F;
     case O::Spread: return l.cls == VisClass::Full ? double(l.Fspread) : l.F;
@@ -460,8 +467,13 @@ void RadiositySolver::refinePass(bool& changed) {
     for (const Link& l : work) {
       if (!carries(l)) { stats_.linksZeroDropped++; continue; }
       // Occluded links carry nothing in the solver but stay in the store: the final gather
-      // keeps a small defensive probability for them (16 rays may miss a gap).
-      if (l.cls == VisClass::Occluded) { keep.push_back(l); continue; }
+      // keeps a small defensive probability for them (16 rays may miss a gap). With
+      // refineOccluded they are refined as the others are, by a bound on what they may carry,
+      // and their sub-pairs tested again.
+      if (l.cls == VisClass::Occluded && opt_.refineOccluded == RadiosityOptions::RefineOccluded::Off) {
+        keep.push_back(l);
+        continue;
+      }
       if (l.fromCluster() || l.toCluster()) {
         refineClusterLink(l, keep, pending, changed);
         continue;

@@ -79,6 +79,13 @@ struct RadiosityOptions {
   /// which makes a closed furnace exact at every leaf and tends to 1 as the hierarchy refines.
   /// Links from clusters are left as they are.
   enum class Closure { Off, On } closure = Closure::On;
+  /// A link whose shadow rays were all blocked carries nothing, but a gap the rays missed may
+  /// still pass light, and the loss is one-sided: the image darkens (Cornell box, one-bounce
+  /// mean 0.990 / 0.996 / 0.997 of Mitsuba's at 4 / 16 / 64 rays a link). On: such a link is
+  /// refined like the others, by the oracle with its visibility taken at 1/(n + 2) for its n
+  /// blocked rays (Laplace's rule of succession), so a large pair is split and its sub-pairs
+  /// tested again. Off: never refined, as before 2026-12-22.
+  enum class RefineOccluded { Off, On } refineOccluded = RefineOccluded::On;
   /// The solves between refinement passes apply the closure correction while its work (over the
   /// leaves below the patches, the element-source links of the leaf and its ancestors) is at most
   /// this; past it only the last solve does, evaluating each (leaf, source) pair once and keeping

@@ -151,6 +151,16 @@
         links it gathers over, evaluated on the leaf) over the hierarchy's, so that a closed
         furnace is exact at every leaf. Off: classical hierarchical radiosity.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="RefineOccluded" label="Refine Occluded Links" command="SetRefineOccluded"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="On"/>
+        </EnumerationDomain>
+        <Documentation>Links whose shadow rays were all blocked carry nothing, but a gap the rays
+        missed may pass light. On: they are refined by the oracle as if their visibility were
+        1/(rays + 2), and their sub-pairs tested again. Off: never refined.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="PartialRefine" label="Partly Visible Cluster Refinement"
                             command="SetPartialRefine" number_of_elements="1" default_values="16">
         <DoubleRangeDomain name="range" min="1" max="1e6"/>

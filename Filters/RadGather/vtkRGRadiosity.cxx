@@ -48,6 +48,8 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
                        : (this->Clustering == CLUSTERING_OFF ? rg::RadiosityOptions::Clustering::Off
                                                              : rg::RadiosityOptions::Clustering::Auto);
     opt.closure = this->Closure == CLOSURE_OFF ? rg::RadiosityOptions::Closure::Off : rg::RadiosityOptions::Closure::On;
+    opt.refineOccluded = this->RefineOccluded ? rg::RadiosityOptions::RefineOccluded::On
+                                              : rg::RadiosityOptions::RefineOccluded::Off;
     opt.minAreaRel = this->MinArea;
     opt.tolerance = this->Tolerance;
     opt.seed = static_cast<uint64_t>(this->Seed);
@@ -109,6 +111,7 @@ void vtkRGRadiosity::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Oracle: " << (this->Oracle == ORACLE_SPREAD ? "spread" : this->Oracle == ORACLE_ERROR ? "error" : "bfa") << "\n"
      << indent << "Clustering: " << this->Clustering << "\n"
      << indent << "Closure: " << (this->Closure == CLOSURE_OFF ? "off" : "on") << "\n"
+     << indent << "RefineOccluded: " << (this->RefineOccluded ? "on" : "off") << "\n"
      << indent << "MinArea: " << this->MinArea << "\n"
      << indent << "Tolerance: " << this->Tolerance << "\n"
      << indent << "Seed: " << this->Seed << "\n"

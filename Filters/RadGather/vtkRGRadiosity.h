@@ -77,6 +77,11 @@ public:
   ///@{
   vtkSetClampMacro(Closure, int, CLOSURE_OFF, CLOSURE_ON);
   vtkGetMacro(Closure, int);
+  /// Links whose shadow rays were all blocked (rg::RadiosityOptions::refineOccluded): 1
+  /// (default) refines them by the oracle at visibility 1/(rays + 2), so a gap the rays missed
+  /// is found on their sub-pairs; 0 never refines them.
+  vtkSetClampMacro(RefineOccluded, int, 0, 1);
+  vtkGetMacro(RefineOccluded, int);
   ///@}
 
   ///@{
@@ -142,6 +147,7 @@ protected:
   int Oracle = ORACLE_BFA;
   int Clustering = CLUSTERING_AUTO;
   int Closure = CLOSURE_ON;
+  int RefineOccluded = 1;
   double MinArea = 1e-5;
   double Tolerance = 1e-5;
   int Seed = 1;

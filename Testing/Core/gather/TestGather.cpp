@@ -145,6 +145,21 @@ TEST(Gather, EstimatorsAgreeOnAnOccludedScene) {
   }
 }
 
+// A grey image's mean and the standard error of that mean, from its red channel (the three
+// channels of a grey scene are one estimate, so they are not averaged as if independent);
+// pixels are independent. Returns the mean per-pixel variance of the pixel estimate.
+double greyMeanVar(const Image& img, double& mean, double& seMean) {
+  double m = 0, v = 0;
+  const size_t n = img.rgb.size() / 3;
+  for (size_t i = 0; i < n; ++i) {
+    m += img.rgb[3 * i];
+    v += double(img.stdErr[3 * i]) * img.stdErr[3 * i];
+  }
+  mean = m / double(n);
+  seMean = std::sqrt(v) / double(n);
+  return v / double(n);
+}
+
 // Furnace: a closed convex box with uniform emission Le and reflectance rho images to
 // Le/(1-rho) everywhere. The box is meshed into 8x8 patches per face and linked at patch level,
 // where the radiosity solution is exact (every link of a receiver uses the same quadrature
@@ -192,22 +207,11 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
     Image img = render(e, Method::D, 4);
     for (size_t i = 0; i < img.rgb.size(); ++i) ASSERT_NEAR(img.rgb[i], expect, 1e-6 * expect) << e;
   }
-  auto meanVar = [](const Image& img, double& mean, double& seMean) {
-    double m = 0, v = 0;
-    for (size_t i = 0; i < img.rgb.size(); ++i) {
-      m += img.rgb[i];
-      v += double(img.stdErr[i]) * img.stdErr[i];
-    }
-    const double n = double(img.rgb.size());
-    mean = m / n;
-    seMean = std::sqrt(v) / n;  // pixels are independent
-    return v / n;               // mean per-pixel variance of the pixel estimate
-  };
   Image d = render("links", Method::D, 64);
   for (size_t i = 0; i < d.rgb.size(); ++i) EXPECT_NEAR(d.rgb[i], expect, 5 * d.stdErr[i] + 1e-6) << i;
   Image nee = render("nee", Method::B, 64);
   double mD, seD, mN, seN;
-  const double varD = meanVar(d, mD, seD), varN = meanVar(nee, mN, seN);
+  const double varD = greyMeanVar(d, mD, seD), varN = greyMeanVar(nee, mN, seN);
   EXPECT_NEAR(mN, expect, 5 * seN);
   EXPECT_NEAR(mD, expect, 5 * seD);
   EXPECT_LT(varD, 0.1 * varN) << "variance 2.4 D " << varD << " vs 2.2 " << varN;
@@ -222,7 +226,7 @@ TEST(Gather, FurnaceImagesToLeOverOneMinusRho) {
     o.bounces = bounces;
     Gatherer g(s, o);
     double m, se;
-    meanVar(g.render(), m, se);
+    greyMeanVar(g.render(), m, se);
     EXPECT_NEAR(m, expect, 5 * se) << bounces << " bounces";
   }
 }
@@ -250,16 +254,9 @@ TEST(Gather, UnbiasedGatherIgnoresTheSolutionsError) {
     o.height = 16;
     o.spp = 64;
     o.unbiased = p;
-    const Image img = Gatherer(s, o).render();
-    // the red channel (the furnace is grey: the three are one estimate); pixels independent
-    double m = 0, v = 0;
-    const size_t n = img.rgb.size() / 3;
-    for (size_t i = 0; i < n; ++i) {
-      m += img.rgb[3 * i];
-      v += double(img.stdErr[3 * i]) * img.stdErr[3 * i];
-    }
-    se = std::sqrt(v) / double(n);
-    return m / double(n);
+    double m;
+    greyMeanVar(Gatherer(s, o).render(), m, se);
+    return m;
   };
   double se;
   const double biased = mean(0, se), seB = se;

@@ -298,12 +298,18 @@ TEST(Clustering, FormFactorsRendersAClusteredSolution) {
     o.threads = 2;
     Gatherer g(s->solution(), o);
     const Image img = g.render();
+    // The image mean over pixels and channels. A pixel's three channels come from the same
+    // paths, so the standard error of their average is bounded by their average standard
+    // error (fully correlated), not sqrt(sum)/3 (independent); pixels are independent.
     double m = 0, v = 0;
-    const size_t n = img.rgb.size();
+    const size_t n = img.rgb.size(), px = n / 3;
     for (size_t i = 0; i < n; ++i) {
       EXPECT_TRUE(std::isfinite(img.rgb[i]));
       m += img.rgb[i] / n;
-      v += double(img.stdErr[i]) * img.stdErr[i] / (double(n) * n);
+    }
+    for (size_t i = 0; i < px; ++i) {
+      const double sp = (double(img.stdErr[3 * i]) + img.stdErr[3 * i + 1] + img.stdErr[3 * i + 2]) / 3;
+      v += sp * sp / (double(px) * px);
     }
     se = std::sqrt(v);
     return m;

@@ -527,3 +527,79 @@ TEST(Radiosity, LocateLeafFindsTheLeafHoldingAPoint) {
   EXPECT_GT(checked - triangles, 200);
   EXPECT_GE(deepest, 4);
 }
+
+// A gap the solver's rays missed. A unit lamp (Le = 1) lights a unit receiver (rho = 0.5) 2
+// above it through a 0.1 x 0.1 hole in a black plate halfway between them: the patch pair's
+// 16 rays see about 1.5% of it visible and are all blocked (for 7 of seeds 1-8). Nothing else
+// reflects, so the receiver's mean radiance is rho / (pi A_r) times the integral over both
+// squares of V cos cos / r^2, which a segment passes exactly when its midpoint lies in the hole:
+// estimated here from 2^20 stratified pairs (standard error 0.5%). Off, the blocked link is
+// never refined and the receiver stays below 40% of it (0 on 7 seeds, 35% on seed 3). On, the
+// link is refined by its bound and the sub-pairs' own rays find the hole: measured 77-87% at
+// the default eps, what is left being sub-pairs whose bound fell below eps before their rays
+// found it (the same one-sided loss, smaller), and 92-94% at eps 1e-5. So: at least 70% at the
+// default, within 10% at 1e-5.
+TEST(Radiosity, AGapTheRaysMissedStillPassesLight) {
+  Scene sc;
+  const int lamp = addMaterial(sc, RGB(0.0), RGB(1.0), "lamp");
+  const int recv = addMaterial(sc, RGB(0.5), RGB(0.0), "receiver");
+  const int black = addMaterial(sc, RGB(0.0), RGB(0.0), "plate");
+  const Vec3 up(0.5, 5.0, 0.5), down(0.5, -5.0, 0.5);
+  addQuad(sc, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 1), Vec3(0, 0, 1), lamp, &up);
+  addQuad(sc, Vec3(0, 2, 0), Vec3(1, 2, 0), Vec3(1, 2, 1), Vec3(0, 2, 1), recv, &down);
+  const double h0 = 0.45, h1 = 0.55;  // the hole, in x and z
+  auto plate = [&](double x0, double x1, double z0, double z1) {
+    addQuad(sc, Vec3(x0, 1, z0), Vec3(x1, 1, z0), Vec3(x1, 1, z1), Vec3(x0, 1, z1), black, &down);
+  };
+  plate(-1, 2, -1, h0);
+  plate(-1, 2, h1, 2);
+  plate(-1, h0, h0, h1);
+  plate(h1, 2, h0, h1);
+  const int k = 1 << 10;  // 2^10 x 2^10 pairs, stratified on the receiver
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) {
+      const Vec3 x(U(rng), 0, U(rng)), y((i + U(rng)) / k, 2, (j + U(rng)) / k);
+      const Vec3 m = 0.5 * (x + y);
+      double g = 0;
+      if (m.x > h0 && m.x < h1 && m.z > h0 && m.z < h1) {
+        const Vec3 d = y - x;
+        const double r2 = glm::dot(d, d);
+        g = (d.y * d.y / r2) / r2;  // cos at both ends (both normals along y) over r^2
+      }
+      sum += g;
+      sum2 += g * g;
+    }
+  const double n = double(k) * k, mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+  const double expect = 0.5 / kPi * mean;
+  ASSERT_LT(se, 0.01 * mean);
+  auto received = [&](RadiosityOptions::RefineOccluded ro, uint64_t seed, double eps) {
+    MeshOptions mo;
+    mo.maxEdge = 0;  // the lamp and the receiver are one patch each
+    PatchMesh mesh = meshScene(sc, mo);
+    RadiosityOptions o;
+    o.refineOccluded = ro;
+    o.seed = seed;
+    o.eps = eps;
+    RadiositySolver s(mesh, o);
+    s.solve();
+    double p = 0, a = 0;
+    for (const auto& e : s.elements())
+      if (e.isLeaf() && s.solution().patchSourceFace(e.patch) == 1) {  // the receiver, face 1
+        p += e.L.r * e.area;
+        a += e.area;
+      }
+    return p / a / expect;
+  };
+  using R = RadiosityOptions::RefineOccluded;
+  const double eps = RadiosityOptions().eps;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    EXPECT_LT(received(R::Off, seed, eps), 0.4) << "seed " << seed;
+    const double on = received(R::On, seed, eps);
+    EXPECT_GT(on, 0.7) << "seed " << seed;
+    EXPECT_LT(on, 1.02) << "seed " << seed;
+    EXPECT_NEAR(received(R::On, seed, 1e-5), 1.0, 0.1) << "seed " << seed;
+  }
+}
