@@ -177,7 +177,7 @@ def _gather_table(S):
 
 
 def _reach_table(S):
-    L = ["| setting | to 5% | to 2% | to 1% | fitted floor |", "|---|---|---|---|---|"]
+    L = ["| setting | to 5% | to 2% | to 1% | floor (fitted; a one-bounce gather's at least the solution's, from the solver sweep) |", "|---|---|---|---|---|"]
     for label, r in S["reach"].items():
         cells = []
         for x in ("0.05", "0.02", "0.01"):

@@ -341,7 +341,12 @@ class Study:
 
     # ---------------------------------------------------------------- analysis
     @staticmethod
-    def reach_table(curves, mts_pts, targets=(0.05, 0.02, 0.01)):
+    def reach_table(curves, mts_pts, one_bounce_floor=0.0, targets=(0.05, 0.02, 0.01)):
+        """Per setting: the time to each target error, measured on its curve or extrapolated by
+        err^2 = floor^2 + b / spp. A one-bounce gather's floor is at least `one_bounce_floor`,
+        the default solution's bias floor measured by the solver sweep (its own curve, up to 256
+        spp, is mostly noise and fits a floor too low); `--bounces` and the unbiased gather fit
+        their own."""
         out = {}
         allc = dict(curves)
         allc["mitsuba"] = mts_pts
@@ -352,6 +357,8 @@ class Study:
             errs = [max(p["rel_rmse_c"], 1e-6) for p in pts]  # the reference's noise removed
             spps = [p["spp"] for p in pts]
             floor, b = metrics.fit_floor(spps, errs)
+            if label != "mitsuba" and not label.startswith("nee K") and label != "nee unbiased":
+                floor = max(floor, one_bounce_floor)
             # wall time ~ t0 + c * spp (least squares, for extrapolation)
             A = np.stack([np.ones(len(spps)), np.asarray(spps, float)], axis=1)
             (t0, c), *_ = np.linalg.lstsq(A, np.asarray(times), rcond=None)
@@ -534,7 +541,9 @@ class Study:
     def analyse(self, name, obj, ref, S):
         """From a scene's measurements: the times to reach, the paper's findings, the trade-off
         and its verification runs."""
-        S["reach"] = self.reach_table(S["gather"], S["mitsuba"])
+        default = next((r for r in S.get("solver", []) if r["kind"] == "eps" and abs(r["value"] - DEFAULT_EPS) < 1e-12),
+                       None)
+        S["reach"] = self.reach_table(S["gather"], S["mitsuba"], default["gather_bias_floor"] if default else 0.0)
         S["findings"] = self.findings(S["gather"])
         S["tradeoff"] = self.pipeline_tradeoff(S["gather"], S["solver"])
         self.verify(name, obj, ref, S["tradeoff"])
