@@ -131,6 +131,11 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
                       "of reading the solution there (0: never)",
                       0, 1e3},
            o.nearFactor);
+  using Read = GatherOptions::Read;
+  v.choice(OptionInfo{"read", "Read",
+                      "nee: a hemisphere hit reads the solution's leaf average (flat) or the average plus a linear "
+                      "term fitted through the leaf's corners, which integrates to 0 over the leaf (linear)"},
+           o.read, std::vector<std::pair<std::string, Read>>{{"flat", Read::Flat}, {"linear", Read::Linear}});
   v.number(OptionInfo{"unbiased", "UnbiasedProbability",
                       "nee: probability that a hit continues the path instead of reading the solution, which then "
                       "serves as a control variate: the image converges to the path-traced one (0: off)",

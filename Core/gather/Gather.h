@@ -79,6 +79,13 @@ struct GatherOptions {
   /// not the radiance at the point it is seen from (bright next to the dark foot of a wall).
   /// 0: never.
   double nearFactor = 0;
+  /// nee: how a hemisphere hit reads L~ - L~e on its leaf. Flat: the leaf's average (the
+  /// paper's). Linear: the average plus a limited linear term fitted through the leaf's corner
+  /// values (GatherKernel::enableLinearRead), which integrates to 0 over the leaf, so a leaf
+  /// seen whole from afar gives what flat gives, while one seen from close by gives the radiance
+  /// where it is seen, not its average (the foot of a wall beside a dark contact).
+  enum class Read { Flat, Linear };
+  Read read = Read::Flat;
   static constexpr int kMaxNearBounces = 2;
   /// nee: the unbiased gather. At each hit where the gather would read L~, it instead
   /// continues the path with this probability P (one more nee bounce, whose own hit is treated

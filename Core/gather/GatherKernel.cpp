@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace rg {
 
@@ -49,6 +50,105 @@ GatherKernel::GatherKernel(const RadiositySolution& s, double occludedWeight, bo
       const RGB w = indirect_ ? e.L - e.Le : e.L;
       clusterCum_[i + 1] = clusterCum_[i] + e.area * std::max(0.0, w.sum());
       clusterCumAll_[i + 1] = clusterCumAll_[i] + e.area * std::max(0.0, e.L.sum());
+    }
+  }
+}
+
+std::vector<std::array<RGB, 4>> GatherKernel::cornerRadiance(bool indirect) const {
+  const auto& el = s_.elements();
+  const double q = 1e-9 * std::max(s_.rayScene().bounds().diagonal(), 1e-300);
+  struct Key {
+    int64_t x, y, z;
+    int face;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z && face == o.face; }
+  };
+  struct Hash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = hashCombine(uint64_t(k.x), uint64_t(k.y));
+      return size_t(hashCombine(hashCombine(h, uint64_t(k.z)), uint64_t(k.face)));
+    }
+  };
+  auto key = [&](const Vec3& v, int face) {
+    return Key{int64_t(std::llround(v.x / q)), int64_t(std::llround(v.y / q)), int64_t(std::llround(v.z / q)), face};
+  };
+  auto value = [&](size_t i) { return indirect ? el[i].L - el[i].Le : el[i].L; };
+  std::unordered_map<Key, std::pair<RGB, double>, Hash> acc;
+  // Patches of one input face share vertices; the mesh tells which face a patch came from.
+  std::vector<int> srcFace(el.size());
+  for (size_t i = 0; i < el.size(); ++i) srcFace[i] = s_.patchSourceFace(el[i].patch);
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf()) continue;
+    for (int k = 0; k < el[i].poly.n; ++k) {
+      auto& a = acc[key(el[i].poly.v[k], srcFace[i])];
+      a.first += value(i) * el[i].area;
+      a.second += el[i].area;
+    }
+  }
+  std::vector<std::array<RGB, 4>> corner(el.size(), {RGB(0.0), RGB(0.0), RGB(0.0), RGB(0.0)});
+  for (size_t i = 0; i < el.size(); ++i) {
+    if (!el[i].isLeaf()) continue;
+    for (int k = 0; k < el[i].poly.n; ++k) {
+      const auto& a = acc[key(el[i].poly.v[k], srcFace[i])];
+      corner[i][size_t(k)] = a.second > 0 ? a.first / a.second : value(i);
+    }
+  }
+  return corner;
+}
+
+void GatherKernel::enableLinearRead() {
+  const auto& el = s_.elements();
+  const std::vector<std::array<RGB, 4>> corner = cornerRadiance(true);
+  linear_.assign(el.size(), LinearRead{});
+  for (size_t i = 0; i < el.size(); ++i) {
+    const Element& e = el[i];
+    if (!e.isLeaf() || !(e.area > 0)) continue;
+    const Polygon& p = e.poly;
+    LinearRead& l = linear_[i];
+    l.centre = p.centroid();
+    Vec3 t, b;
+    makeFrame(e.normal, t, b);
+    // Least squares a + g . q_k = v_k over the corners q_k (in the plane, about the centroid):
+    // the normal equations of [1, qx, qy].
+    double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    glm::dvec2 q[4];
+    for (int k = 0; k < p.n; ++k) {
+      const Vec3 d = p.v[size_t(k)] - l.centre;
+      q[k] = glm::dvec2(glm::dot(d, t), glm::dot(d, b));
+      const double row[3] = {1.0, q[k].x, q[k].y};
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) M[r][c] += row[r] * row[c];
+    }
+    const double det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                       M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                       M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+    if (!(std::abs(det) > 1e-12 * std::pow(M[1][1] + M[2][2], 2) * M[0][0])) continue;  // degenerate
+    double inv[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        inv[r][c] = (M[r1][c1] * M[r2][c2] - M[r1][c2] * M[r2][c1]) / det;
+      }
+    const RGB avg = indirectL_[i];
+    for (int ch = 0; ch < 3; ++ch) {
+      double rhs[3] = {0, 0, 0}, lo = avg[ch], hi = avg[ch];
+      for (int k = 0; k < p.n; ++k) {
+        const double v = corner[i][size_t(k)][ch];
+        rhs[0] += v;
+        rhs[1] += v * q[k].x;
+        rhs[2] += v * q[k].y;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      const double gx = inv[1][0] * rhs[0] + inv[1][1] * rhs[1] + inv[1][2] * rhs[2];
+      const double gy = inv[2][0] * rhs[0] + inv[2][1] * rhs[1] + inv[2][2] * rhs[2];
+      double s = 1;
+      for (int k = 0; k < p.n; ++k) {
+        const double dv = gx * q[k].x + gy * q[k].y;
+        if (avg[ch] + dv > hi) s = std::min(s, (hi - avg[ch]) / dv);
+        if (avg[ch] + dv < lo) s = std::min(s, (lo - avg[ch]) / dv);
+      }
+      s = std::max(0.0, s);
+      l.grad[ch] = (s * gx) * t + (s * gy) * b;
     }
   }
 }
@@ -326,7 +426,7 @@ RGB GatherKernel::cosineGather(const GatherPoint& p, SampleContext& c, bool minu
   CosineHit h;
   if (!castCosine(p, c.u[0], c.u[1], c, h)) return RGB(0.0);
   const int leaf = locateLeaf(h.prim, h.y);
-  const RGB L = minusEmission ? indirectL_[size_t(leaf)] : s_.elements()[size_t(leaf)].L;
+  const RGB L = minusEmission ? indirectAt(leaf, h.y) : s_.elements()[size_t(leaf)].L;
   return L * kPi;  // pdf cos/pi: the estimate of integral L cos dw is pi L
 }
 

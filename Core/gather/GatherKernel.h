@@ -174,6 +174,25 @@ public:
   /// L - Le of element e, from a compact copy (24 bytes an element, not an Element's 248: a
   /// hemisphere sample reads it at a random leaf).
   const RGB& indirectRadiance(int e) const { return indirectL_[size_t(e)]; }
+  /// L~ - L~e read at the point y of leaf `leaf` (on its plane): the leaf's average, plus, once
+  /// enableLinearRead() has run, a linear term that integrates to 0 over the leaf
+  /// (GatherOptions::linearRead).
+  RGB indirectAt(int leaf, const Vec3& y) const {
+    const RGB& a = indirectL_[size_t(leaf)];
+    if (linear_.empty()) return a;
+    const LinearRead& l = linear_[size_t(leaf)];
+    const Vec3 d = y - l.centre;
+    return RGB(a.r + glm::dot(l.grad[0], d), a.g + glm::dot(l.grad[1], d), a.b + glm::dot(l.grad[2], d));
+  }
+  /// Builds the linear terms of indirectAt: per leaf and channel, the gradient of the plane
+  /// fitted (least squares) through its corner values (cornerRadiance), about its area centroid,
+  /// limited so that the value at every corner stays between the least and the greatest of the
+  /// leaf's average and its corner values (a Barth-Jespersen limiter): never negative, and the
+  /// leaf's integral is still its average's.
+  void enableLinearRead();
+  /// Per leaf (other elements: zeros), L at each corner (minus Le with `indirect`): the
+  /// area-weighted average over the leaves of the same input face that share that vertex.
+  std::vector<std::array<RGB, 4>> cornerRadiance(bool indirect) const;
 
   /// Sum over source's leaf descendants k of L_k * projectedSolidAngle(x -> k): the exact value
   /// of integral_{A_source} L~ G dA_y / 1 when the source is fully visible from x.
@@ -258,6 +277,11 @@ private:
   };
   std::vector<ElementSampling> sampling_;
   std::vector<RGB> indirectL_;  ///< per element, L - Le
+  struct LinearRead {
+    Vec3 centre{0.0};
+    Vec3 grad[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
+  };
+  std::vector<LinearRead> linear_;  ///< per element, empty unless enableLinearRead()
   std::vector<double> clusterCum_;  ///< prefix sums of A_j w_j over the cluster tree's patch order
   std::vector<double> clusterCumAll_;  ///< the same of A_j L_j (emission included)
 };

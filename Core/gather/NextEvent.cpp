@@ -71,7 +71,7 @@ private:
       if (near(p, q, e)) return cv + further(q, e.rho * inv, 2, 1, c);
       return cv + readOrContinue(q, e, RGB(inv), 1, 0, c);
     }
-    return cv + k_.indirectRadiance(q.leaf) * (kPi * inv);
+    return cv + k_.indirectAt(q.leaf, q.x) * (kPi * inv);
   }
 
   // T pi (L - Le)(r) at a hit r on element e, reached with throughput T after `depth` bounces
@@ -85,7 +85,7 @@ private:
   // by rho_r^2 / P, without bound for P <= rho^2). A path continues kMaxUnbiasedBounces at most.
   RGB readOrContinue(const GatherPoint& r, const Element& e, const RGB& T, int depth, int extra,
                      SampleContext& c) const {
-    const RGB read = T * (e.L - e.Le) * kPi;
+    const RGB read = T * k_.indirectAt(r.leaf, r.x) * kPi;
     if (unbiased_ <= 0 || depth >= GatherOptions::kMaxUnbiasedBounces) return read;
     const bool continued = depth > bounces_ + extra;
     const double p = continued ? std::max(unbiased_, std::min(1.0, e.rho.maxc())) : unbiased_;

@@ -6,7 +6,6 @@
 #include "geometry/RayScene.h"
 
 #include <algorithm>
-#include <unordered_map>
 
 namespace rg {
 namespace {
@@ -48,45 +47,7 @@ public:
   }
 
 private:
-  void build() {
-    const auto& el = k_.elements();
-    const RadiositySolution& s = k_.solution();
-    const double q = 1e-9 * std::max(k_.rayScene().bounds().diagonal(), 1e-300);
-    struct Key {
-      int64_t x, y, z;
-      int face;
-      bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z && face == o.face; }
-    };
-    struct Hash {
-      size_t operator()(const Key& k) const {
-        uint64_t h = hashCombine(uint64_t(k.x), uint64_t(k.y));
-        return size_t(hashCombine(hashCombine(h, uint64_t(k.z)), uint64_t(k.face)));
-      }
-    };
-    auto key = [&](const Vec3& v, int face) {
-      return Key{int64_t(std::llround(v.x / q)), int64_t(std::llround(v.y / q)), int64_t(std::llround(v.z / q)), face};
-    };
-    std::unordered_map<Key, std::pair<RGB, double>, Hash> acc;
-    // Patches of one input face share vertices; the mesh tells which face a patch came from.
-    std::vector<int> srcFace(el.size());
-    for (size_t i = 0; i < el.size(); ++i) srcFace[i] = s.patchSourceFace(el[i].patch);
-    for (size_t i = 0; i < el.size(); ++i) {
-      if (!el[i].isLeaf()) continue;
-      for (int k = 0; k < el[i].poly.n; ++k) {
-        auto& a = acc[key(el[i].poly.v[k], srcFace[i])];
-        a.first += el[i].L * el[i].area;
-        a.second += el[i].area;
-      }
-    }
-    cornerL_.assign(el.size(), {});
-    for (size_t i = 0; i < el.size(); ++i) {
-      if (!el[i].isLeaf()) continue;
-      for (int k = 0; k < el[i].poly.n; ++k) {
-        const auto& a = acc[key(el[i].poly.v[k], srcFace[i])];
-        cornerL_[i][k] = a.second > 0 ? a.first / a.second : el[i].L;
-      }
-    }
-  }
+  void build() { cornerL_ = k_.cornerRadiance(false); }
 
   const GatherKernel& k_;
   std::vector<std::array<RGB, 4>> cornerL_;  ///< radiance at each leaf corner

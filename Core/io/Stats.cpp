@@ -195,6 +195,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"mis_hemisphere", go.misHemisphere},
                  {"bounces", go.bounces},
                  {"near_factor", go.nearFactor},
+                 {"read", go.read == GatherOptions::Read::Linear ? "linear" : "flat"},
                  {"unbiased", go.unbiased},
                  {"control_terms", go.controlTerms},
                  {"indirect_samples", go.indirectSamples},

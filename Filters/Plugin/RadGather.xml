@@ -327,6 +327,17 @@
           where a constant element's average differs most from the radiance it is seen at
           (0: never).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Read" label="Read (NEE)" command="SetRead"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Flat"/>
+          <Entry value="1" text="Linear"/>
+        </EnumerationDomain>
+        <Documentation>Next-event estimation: how a hemisphere hit reads the radiosity solution
+          on its element. Flat: the element's average. Linear: the average plus a limited linear
+          term fitted through the element's corner values, which integrates to 0 over the
+          element, so an element seen from close by gives the radiance where it is seen.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="UnbiasedProbability" label="Unbiased Probability (NEE)"
                             command="SetUnbiasedProbability" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="0.9"/>

@@ -163,6 +163,7 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.misHemisphere = this->MisHemisphere;
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
+    go.read = this->Read ? rg::GatherOptions::Read::Linear : rg::GatherOptions::Read::Flat;
     go.unbiased = this->UnbiasedProbability;
     go.controlTerms = this->ControlTerms;
     go.indirectSamples = this->IndirectSamples;
@@ -217,6 +218,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
+     << indent << "Read: " << (this->Read ? "linear" : "flat") << "\n"
      << indent << "UnbiasedProbability: " << this->UnbiasedProbability << "\n"
      << indent << "ControlTerms: " << this->ControlTerms << "\n"
      << indent << "IndirectSamples: " << this->IndirectSamples << "\n"

@@ -160,6 +160,11 @@ public:
   /// instead of reading the radiosity solution there (0: never).
   vtkSetClampMacro(NearFactor, double, 0.0, 1000.0);
   vtkGetMacro(NearFactor, double);
+  /// nee: how a hemisphere hit reads the radiosity solution on its leaf: 0 the leaf's average
+  /// (flat), 1 the average plus a limited linear term through its corners, which integrates to
+  /// 0 over the leaf (linear).
+  vtkSetClampMacro(Read, int, 0, 1);
+  vtkGetMacro(Read, int);
   /// nee: probability that a hit continues the path instead of reading the radiosity
   /// solution, which then serves as a control variate: the image converges to the
   /// path-traced one, free of the solution's bias (0: off, the default).
@@ -240,6 +245,7 @@ protected:
   double MisHemisphere = 0.5;
   int Bounces = 1;
   double NearFactor = 0.0;
+  int Read = 0;
   double UnbiasedProbability = 0.0;
   int ControlTerms = 0;
   int IndirectSamples = 4;

@@ -20,6 +20,7 @@ add_executable(RadGatherCoreTests
   radiosity/TestContact.cpp
   radiosity/TestShaft.cpp
   gather/TestGather.cpp
+  gather/TestLinearRead.cpp
   io/TestImage.cpp
   io/TestSolutionFile.cpp
   TestFuzzRegressions.cpp
