@@ -134,7 +134,8 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
   using Read = GatherOptions::Read;
   v.choice(OptionInfo{"read", "Read",
                       "nee: a hemisphere hit reads the solution's leaf average (flat) or the average plus a linear "
-                      "term fitted through the leaf's corners, which integrates to 0 over the leaf (linear)"},
+                      "term fitted through the leaf's corners, which integrates to 0 over the leaf (linear; the "
+                      "other estimators read the average)"},
            o.read, std::vector<std::pair<std::string, Read>>{{"flat", Read::Flat}, {"linear", Read::Linear}});
   v.number(OptionInfo{"unbiased", "UnbiasedProbability",
                       "nee: probability that a hit continues the path instead of reading the solution, which then "

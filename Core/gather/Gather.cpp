@@ -53,8 +53,6 @@ void Gatherer::validate(const GatherOptions& o) {
     throw Error("bounces > 1 is implemented for the nee estimator only (got " + o.estimator + ")");
   if (o.nearFactor > 0 && !nee)
     throw Error("near-factor is implemented for the nee estimator only (got " + o.estimator + ")");
-  if (o.read != GatherOptions::Read::Flat && !nee)
-    throw Error("read linear is implemented for the nee estimator only (got " + o.estimator + ")");
   if (o.unbiased > 0 && !nee)
     throw Error("unbiased is implemented for the nee estimator only (got " + o.estimator + ")");
   if (o.controlTerms > 0 && !nee)
@@ -75,7 +73,7 @@ Gatherer::Gatherer(const RadiositySolution& s, GatherOptions opt) : s_(s), opt_(
   info_ = &findEstimator(opt_.estimator);
   opt_.estimator = info_->name;  // canonical spelling
   kernel_ = std::make_unique<GatherKernel>(s_, opt_.occludedWeight, info_->indirectTables, opt_.controlTerms);
-  if (opt_.read == GatherOptions::Read::Linear) kernel_->enableLinearRead();
+  if (opt_.read == GatherOptions::Read::Linear && opt_.estimator == "nee") kernel_->enableLinearRead();
   if (info_->make) estimator_ = info_->make(*kernel_, opt_);
   else display_ = info_->makeDisplay(*kernel_, opt_);
 }

@@ -83,9 +83,13 @@ struct GatherOptions {
   /// paper's). Linear: the average plus a limited linear term fitted through the leaf's corner
   /// values (GatherKernel::enableLinearRead), which integrates to 0 over the leaf, so a leaf
   /// seen whole from afar gives what flat gives, while one seen from close by gives the radiance
-  /// where it is seen, not its average (the foot of a wall beside a dark contact).
+  /// where it is seen, not its average. Linear, the default: measured against Mitsuba (256^2,
+  /// 256 spp, two seeds) the bias floor fell from 0.939% to 0.902% on the Cornell box, 0.706% to
+  /// 0.685% in the occluded room and 0.993% to 0.981% in the office, at the same render time
+  /// (wall ratio 0.99). The other estimators ignore it (their hemisphere and link samples read
+  /// the leaf's average, as the paper's do).
   enum class Read { Flat, Linear };
-  Read read = Read::Flat;
+  Read read = Read::Linear;
   static constexpr int kMaxNearBounces = 2;
   /// nee: the unbiased gather. At each hit where the gather would read L~, it instead
   /// continues the path with this probability P (one more nee bounce, whose own hit is treated

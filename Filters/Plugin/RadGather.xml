@@ -328,7 +328,7 @@
           (0: never).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Read" label="Read (NEE)" command="SetRead"
-                         number_of_elements="1" default_values="0">
+                         number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Flat"/>
           <Entry value="1" text="Linear"/>

@@ -162,7 +162,7 @@ public:
   vtkGetMacro(NearFactor, double);
   /// nee: how a hemisphere hit reads the radiosity solution on its leaf: 0 the leaf's average
   /// (flat), 1 the average plus a limited linear term through its corners, which integrates to
-  /// 0 over the leaf (linear).
+  /// 0 over the leaf (linear, the default).
   vtkSetClampMacro(Read, int, 0, 1);
   vtkGetMacro(Read, int);
   /// nee: probability that a hit continues the path instead of reading the radiosity
@@ -245,7 +245,7 @@ protected:
   double MisHemisphere = 0.5;
   int Bounces = 1;
   double NearFactor = 0.0;
-  int Read = 0;
+  int Read = 1;
   double UnbiasedProbability = 0.0;
   int ControlTerms = 0;
   int IndirectSamples = 4;

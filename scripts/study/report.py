@@ -16,6 +16,7 @@ STYLE = {
     "nee": dict(color="tab:blue", marker="o", lw=2),
     "nee plain": dict(color="tab:cyan", marker="o", ls="--"),
     "nee M1": dict(color="tab:blue", marker=".", ls=":"),
+    "nee flat": dict(color="tab:olive", marker="o", ls=":"),
     "nee K2": dict(color="tab:blue", marker="s", ls="--"),
     "nee K3": dict(color="navy", marker="^", ls=":"),
     "nee unbiased": dict(color="darkgreen", marker="*", ls="-."),
@@ -299,7 +300,8 @@ def update_readme(J, out, src):
          "| scene | setting | 64 spp: rel. RMSE | mean/ref | worst 1% share | time | time to 2% | time to 1% |",
          "|---|---|---|---|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee M1", "nee plain", "nee K2", "nee K3", "nee unbiased", "mis", "links B", "mitsuba"):
+        for label in ("nee", "nee flat", "nee M1", "nee plain", "nee K2", "nee K3", "nee unbiased", "mis", "links B",
+                      "mitsuba"):
             pts = S["mitsuba"] if label == "mitsuba" else S["gather"].get(label, [])
             p = next((q for q in pts if q["spp"] == 64), None)
             if not p:
@@ -311,12 +313,12 @@ def update_readme(J, out, src):
             L.append("| %s | %s | %s | %.4f | %.2f | %s | %s | %s |" % (
                 name, "Mitsuba path tracer" if label == "mitsuba" else label, pct(p["rel_rmse"]), p["mean_ratio"],
                 p["worst1_share"], secs(p["wall_s"]), reach("0.02"), reach("0.01")))
-    L += ["", "Equal time end to end against the paper's NEE (`nee plain`: `--guide 0 --indirect-samples 1`): "
+    L += ["", "Equal time end to end against the paper's NEE (`nee plain`: `--guide 0 --indirect-samples 1 --read flat`): "
           "the MSE (the references' noise removed) of each setting, interpolated log-log at the times of "
           "`nee plain`'s runs at 64 and 256 spp, over `nee plain`'s:", "",
           "| scene | setting | at 64 spp's time | at 256 spp's time |", "|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee M1", "mis"):
+        for label in ("nee", "nee flat", "nee M1", "mis"):
             r = {q["spp"]: q for q in metrics.equal_time_mse(S, label)}
             if not r:
                 continue

@@ -75,6 +75,9 @@ GatherOptions opts(const std::string& e, Method m = Method::B, ColourMode c = Co
   o.estimator = e;
   o.method = m;
   o.colour = c;
+  // Every estimator here integrates the same L~: nee reads the leaf's average, as the others
+  // do (its linear read, the default, integrates a slightly different L~: TestLinearRead.cpp).
+  o.read = GatherOptions::Read::Flat;
   o.camera.eye = Vec3(0.5, 0.5, 0.05);
   o.camera.target = Vec3(0.5, 0.5, 1.0);
   o.camera.up = Vec3(0, 1, 0);

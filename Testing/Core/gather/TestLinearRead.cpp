@@ -100,19 +100,33 @@ TEST(LinearRead, FollowsTheRadianceWithinALeafAndKeepsItsIntegral) {
   EXPECT_LT(ratio, 0.6);
 }
 
-// The option: nee reads linearly; every other estimator refuses it.
-TEST(LinearRead, OnlyNeeTakesIt) {
+// The option: nee reads linearly by default and flat when asked (the images differ); the other
+// estimators ignore it (byte-identical images).
+TEST(LinearRead, OnlyNeeReadsLinearly) {
   LampOverFloor s;
+  const int wall = addMaterial(s.scene, RGB(0.7), RGB(0.0), "wall");
+  const Vec3 in(0.5, 0.2, 0.5);
+  addQuad(s.scene, Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(1, 0.6, 1), Vec3(0, 0.6, 1), wall, &in);
   PatchMesh mesh = meshScene(s.scene);
   RadiositySolver solver(mesh, RadiosityOptions());
   solver.solve();
   GatherOptions o;
-  o.read = GatherOptions::Read::Linear;
-  o.width = o.height = 8;
-  o.camera = lookAt(Vec3(0.5, 0.8, -0.5), Vec3(0.5, 0, 0.5), Vec3(0, 1, 0), 60);
-  EXPECT_NO_THROW(Gatherer(solver, o));
-  for (const char* e : {"links", "mis", "hemisphere", "formfactors"}) {
+  EXPECT_EQ(o.read, GatherOptions::Read::Linear);
+  o.width = o.height = 16;
+  o.spp = 4;
+  o.camera = lookAt(Vec3(0.5, 0.5, -0.8), Vec3(0.5, 0.1, 0.6), Vec3(0, 1, 0), 60);
+  for (const char* e : {"nee", "links", "mis", "hemisphere"}) {
     o.estimator = e;
-    EXPECT_THROW(Gatherer(solver, o), Error) << e;
+    o.read = GatherOptions::Read::Linear;
+    const Image a = Gatherer(solver, o).render();
+    o.read = GatherOptions::Read::Flat;
+    const Image b = Gatherer(solver, o).render();
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) differ += a.rgb[i] != b.rgb[i];
+    if (std::string(e) == "nee")
+      EXPECT_GT(differ, a.rgb.size() / 4) << e;
+    else
+      EXPECT_EQ(differ, 0u) << e;
   }
 }
