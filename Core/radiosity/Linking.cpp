@@ -411,8 +411,7 @@ void RadiositySolver::subdivide(int e) {
 // distribution). The larger endpoint by area is split: a cluster into its two children
 // (clusters or patches), an element into its four quarters while they stay above the minimum
 // area.
-void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending,
-                                        bool& changed) {
+bool RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& pending, bool& changed) {
   const double Ar = sol_.endpointArea(l.receiver), As = sol_.endpointArea(l.source);
   // Oracle::Error weighs by what the receiver reflects (a cluster's patches: up to all of it).
   const double rhoR = opt_.oracle == RadiosityOptions::Oracle::Error && !l.toCluster()
@@ -435,10 +434,11 @@ void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, 
       oracle += f * (opt_.partialRefine - 1) * (dev + (l.toCluster() ? Lmean : 0.0));
     }
   }
-  if (!(oracle > threshold_)) { keep.push_back(l); return; }
+  if (!(oracle > threshold_)) return true;
   const bool rOk = l.toCluster() || Ar * 0.25 >= minArea_, sOk = l.fromCluster() || As * 0.25 >= minArea_;
-  if (!rOk && !sOk) { keep.push_back(l); return; }
+  if (!rOk && !sOk) return true;
   changed = true;
+  ++splits_;
   const bool splitR = rOk && (Ar > As || !sOk);
   const int32_t x = splitR ? l.receiver : l.source;
   int32_t ch[4];
@@ -453,61 +453,85 @@ void RadiositySolver::refineClusterLink(const Link& l, std::vector<Link>& keep, 
     const int32_t r = splitR ? ch[k] : l.receiver, s = splitR ? l.source : ch[k];
     if (mayLink(r, s)) pending.push_back(Link::candidate(r, s));
   }
+  return false;
 }
 
 void RadiositySolver::refinePass(bool& changed) {
   changed = false;
+  splits_ = 0;
   if (sol_.clustered()) sol_.updateClusterDeviation();
-  std::vector<Link> keep;
-  keep.reserve(sol_.links_.size());
-  std::vector<Link> work = std::move(sol_.links_);
-  sol_.links_.clear();
-  while (!work.empty()) {
-    std::vector<Link> pending;
-    for (const Link& l : work) {
-      if (!carries(l)) { stats_.linksZeroDropped++; continue; }
-      // Occluded links carry nothing in the solver but stay in the store: the final gather
-      // keeps a small defensive probability for them (16 rays may miss a gap). With
-      // refineOccluded they are refined as the others are, by a bound on what they may carry,
-      // and their sub-pairs tested again.
-      if (l.cls == VisClass::Occluded && opt_.refineOccluded == RadiosityOptions::RefineOccluded::Off) {
-        keep.push_back(l);
-        continue;
-      }
-      if (l.fromCluster() || l.toCluster()) {
-        refineClusterLink(l, keep, pending, changed);
-        continue;
-      }
-      const Element& r = sol_.elements_[l.receiver];
-      const Element& s = sol_.elements_[l.source];
-      const double oracle = kPi * s.L.maxc() * oracleFactor(l, r) * r.area;
-      int split = -1;
-      if (oracle > threshold_) {
-        const bool rOk = r.area * 0.25 >= minArea_, sOk = s.area * 0.25 >= minArea_;
-        if (rOk && (r.area >= s.area || !sOk)) split = l.receiver;
-        else if (sOk) split = l.source;
-      }
-      if (split < 0) { keep.push_back(l); continue; }
-      subdivide(split);
-      changed = true;
-      const int first = sol_.elements_[split].firstChild;
-      for (int k = 0; k < 4; ++k) {
-        Link c;
-        c.receiver = split == l.receiver ? first + k : l.receiver;
-        c.source = split == l.source ? first + k : l.source;
-        // A pair found fully visible stays so for its sub-pairs; others are tested again.
-        c.cls = l.cls == VisClass::Full ? VisClass::Full : VisClass::Partial;
-        c.rays = 0;
-        pending.push_back(c);
-      }
+  // Whether link l stays as it is; if it is split, its sub-pairs go to `pending`.
+  auto visit = [&](const Link& l, std::vector<Link>& pending) {
+    if (!carries(l)) { stats_.linksZeroDropped++; return false; }
+    // Occluded links carry nothing in the solver but stay in the store: the final gather
+    // keeps a small defensive probability for them (16 rays may miss a gap). With
+    // refineOccluded they are refined as the others are, by a bound on what they may carry,
+    // and their sub-pairs tested again.
+    if (l.cls == VisClass::Occluded && opt_.refineOccluded == RadiosityOptions::RefineOccluded::Off) return true;
+    if (l.fromCluster() || l.toCluster()) return refineClusterLink(l, pending, changed);
+    const Element& r = sol_.elements_[l.receiver];
+    const Element& s = sol_.elements_[l.source];
+    const double oracle = kPi * s.L.maxc() * oracleFactor(l, r) * r.area;
+    int split = -1;
+    if (oracle > threshold_) {
+      const bool rOk = r.area * 0.25 >= minArea_, sOk = s.area * 0.25 >= minArea_;
+      if (rOk && (r.area >= s.area || !sOk)) split = l.receiver;
+      else if (sOk) split = l.source;
     }
-    checkMemory(keep.size() + work.size() + pending.size(), "refinement");
-    evaluate(pending);
-    work = std::move(pending);
-    if (!report(0.5 + 0.5 * std::min(1.0, double(keep.size()) / (keep.size() + work.size() + 1)), "refine"))
-      throw Error("radiosity: aborted", ErrorKind::Aborted);
+    if (split < 0) return true;
+    subdivide(split);  // (r and s are not used past here: it may move the elements)
+    changed = true;
+    ++splits_;
+    const int first = sol_.elements_[split].firstChild;
+    for (int k = 0; k < 4; ++k) {
+      Link c;
+      c.receiver = split == l.receiver ? first + k : l.receiver;
+      c.source = split == l.source ? first + k : l.source;
+      // A pair found fully visible stays so for its sub-pairs; others are tested again.
+      c.cls = l.cls == VisClass::Full ? VisClass::Full : VisClass::Partial;
+      c.rays = 0;
+      pending.push_back(c);
+    }
+    return false;
+  };
+  // The store's own links are kept in place (a pass that splits little then needs no second
+  // copy of the store, which used to set the solve's peak memory); the sub-pairs, evaluated,
+  // are visited in turn, and those kept are appended in the order they were kept, as before.
+  std::vector<Link>& store = sol_.links_;
+  std::vector<Link> work, pending, extra;
+  size_t w = 0;
+  for (size_t i = 0; i < store.size(); ++i) {
+    const Link l = store[i];
+    if (visit(l, work)) store[w++] = l;
   }
-  sol_.links_ = std::move(keep);
+  store.resize(w);
+  auto progress = [&] {
+    const double kept = double(store.size() + extra.size());
+    if (!report(0.5 + 0.5 * std::min(1.0, kept / (kept + double(work.size()) + 1)), "refine"))
+      throw Error("radiosity: aborted", ErrorKind::Aborted);
+  };
+  checkMemory(store.size() + work.size(), "refinement");
+  evaluate(work);
+  progress();
+  while (!work.empty()) {
+    pending.clear();
+    for (const Link& l : work)
+      if (visit(l, pending)) extra.push_back(l);
+    checkMemory(store.size() + extra.size() + work.size() + pending.size(), "refinement");
+    evaluate(pending);
+    work.swap(pending);
+    progress();
+  }
+  if (store.size() + extra.size() > store.capacity()) {
+    // Room for the next passes, which split less, so that they append without a copy (room
+    // never written is not resident: it costs address space, not memory).
+    std::vector<Link> grown;
+    grown.reserve(size_t(double(store.size() + extra.size()) * 1.5) + 1024);
+    grown.insert(grown.end(), store.begin(), store.end());
+    std::vector<Link>().swap(store);
+    store.swap(grown);
+  }
+  store.insert(store.end(), extra.begin(), extra.end());
 }
 
 } // namespace rg

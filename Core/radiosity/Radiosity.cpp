@@ -307,6 +307,8 @@ void RadiositySolver::solve() {
       stats_.timeRefine += since(t);
       stats_.refinePasses++;
       if (!changed) break;
+      // (RadiosityOptions::refineStop: the last solve below still converges the radiance.)
+      if (double(splits_) < opt_.refineStop * double(sol_.links_.size())) break;
       t = Clock::now();
       solveSystem(steer, false);
       stats_.timeSolve += since(t);
@@ -339,7 +341,9 @@ void RadiositySolver::solve() {
   for (const auto& l : sol_.links_)
     (l.cls == VisClass::Full ? stats_.linksFull
                              : (l.cls == VisClass::Partial ? stats_.linksPartial : stats_.linksOccluded))++;
-  stats_.linkStoreBytes = double(sol_.links_.capacity() * sizeof(Link) + sol_.linkOffset_.capacity() * sizeof(int));
+  // (What the links take, not the store's capacity: the room refinePass reserves beyond them is
+  // never written, so never resident.)
+  stats_.linkStoreBytes = double(sol_.links_.size() * sizeof(Link) + sol_.linkOffset_.size() * sizeof(int));
   stats_.elementStoreBytes = double(sol_.elements_.capacity() * sizeof(Element));
 }
 

@@ -46,6 +46,16 @@ struct RadiosityOptions {
   double tolerance = 1e-5;
   int maxIterations = 200; ///< gather + push-pull sweeps per solve
   int maxRefinePasses = 10;
+  /// Refinement ends when a pass splits fewer than this fraction of the links. Each pass after
+  /// the first splits only what the radiance solved since the last one moved above the
+  /// threshold, a change that shrinks with every pass; a pass that splits almost nothing leaves
+  /// a radiance that would steer the next one no differently. On RenderPark's hospital
+  /// (structure.mgf at the eps mapped from rpk's, 9.2 M links) the third pass split 0.06% of the
+  /// links and the seven after it fewer; stopping after the third saved 13 of 57 sweeps, made 429
+  /// fewer links, and left the leaves' radiance 1.01% (area-weighted L1) off a solution at a
+  /// quarter of the eps either way. The Cornell box's links are the same. 0: refine until a pass
+  /// splits nothing (or maxRefinePasses).
+  double refineStop = 1e-3;
   /// GiB the link and element stores may take while solving (0: three quarters of the machine's
   /// physical memory). Past it the solve stops with an I/O error that says how far it got,
   /// rather than the process being killed for its memory.
@@ -179,11 +189,13 @@ private:
   Bounds endpointBox(int32_t ref) const;
   /// Why a solve whose power passed its bound stops: the leaf whose links gather the most.
   std::string divergenceMessage(double power, double most, int sweeps) const;
-  void refineClusterLink(const Link& l, std::vector<Link>& keep, std::vector<Link>& pending, bool& changed);
+  /// Whether cluster link l stays as it is (else its sub-pairs go to `pending`).
+  bool refineClusterLink(const Link& l, std::vector<Link>& pending, bool& changed);
   double oracleFactor(const Link& l, const Element& r) const;
   void subdivide(int e);
   /// Throws (ErrorKind::IO) when `links` links and the elements would pass memoryBudget_.
   void checkMemory(size_t links, const char* phase) const;
+  size_t splits_ = 0;  ///< links the last refinePass split
   double memoryBudget_ = 0;  ///< bytes (RadiosityOptions::memoryLimitGiB)
   /// Push-pull: what the ancestors gathered from non-emitting elements (`down`), emitting ones
   /// (`downE`) and clusters (`downC`).

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <cstdio>
 
 using namespace rg;
 using namespace rgtest;
@@ -602,4 +604,54 @@ TEST(Radiosity, AGapTheRaysMissedStillPassesLight) {
     EXPECT_LT(on, 1.02) << "seed " << seed;
     EXPECT_NEAR(received(R::On, seed, 1e-5), 1.0, 0.1) << "seed " << seed;
   }
+}
+
+// RadiosityOptions::refineStop ends the refinement once a pass splits fewer than that fraction
+// of the links. A box with a small lamp and a block under it, eps 1e-4, where the passes after
+// the first split 2% and then under 0.1% of the links. Stopped by the default 1e-3, the solve
+// goes without under 1% of the links of one refined until nothing splits (the first pass it
+// skips would split under 0.1%, each split makes four links of one, and later passes split less
+// again), and what it leaves unsplit moves the patches' radiance (area-weighted L1 of channels)
+// by at most a quarter of what a quarter of the eps moves it by. Stopping after the first pass
+// (refineStop 0.5) goes without 2.3% of the links and fails the first bound.
+TEST(Radiosity, RefinementStopsWhenAPassSplitsAlmostNothing) {
+  Scene sc = uniformBox(0.6, 0.0);
+  const int grey = addMaterial(sc, RGB(0.6), RGB(0.0));
+  addBox(sc, Vec3(0.3, 0.0, 0.3), Vec3(0.55, 0.4, 0.55), grey);
+  const int light = addMaterial(sc, RGB(0.5), RGB(50.0));
+  const Vec3 below(0.5, 0.0, 0.5);
+  addQuad(sc, Vec3(0.4, 0.999, 0.4), Vec3(0.6, 0.999, 0.4), Vec3(0.6, 0.999, 0.6), Vec3(0.4, 0.999, 0.6), light,
+          &below);
+  PatchMesh mesh = meshScene(sc);
+  auto solve = [&](double eps, double stop) {
+    RadiosityOptions o = fastOptions();
+    o.tolerance = 1e-9;
+    o.eps = eps;
+    o.refineStop = stop;
+    auto s = std::make_unique<RadiositySolver>(mesh, o);
+    s->solve();
+    return s;
+  };
+  auto diff = [&](const RadiositySolver& a, const RadiositySolver& b) {
+    double d = 0, n = 0;
+    for (int p = 0; p < a.stats().patches; ++p) {
+      const Element& x = a.elements()[size_t(p)];
+      const Element& y = b.elements()[size_t(p)];
+      d += x.area * (std::abs(x.L.r - y.L.r) + std::abs(x.L.g - y.L.g) + std::abs(x.L.b - y.L.b));
+      n += x.area * y.L.sum();
+    }
+    return d / n;
+  };
+  const auto full = solve(1e-4, 0.0), stopped = solve(1e-4, 1e-3), early = solve(1e-4, 0.5), finer = solve(2.5e-5, 0.0);
+  const double scale = diff(*full, *finer);
+  std::printf("passes: full %d, stopped %d, early %d; links %d / %d / %d; moved by eps/4 %.3g%%, by the stop "
+              "%.3g%%, by stopping early %.3g%%\n",
+              full->stats().refinePasses, stopped->stats().refinePasses, early->stats().refinePasses,
+              full->stats().links, stopped->stats().links, early->stats().links, 100 * scale,
+              100 * diff(*stopped, *full), 100 * diff(*early, *full));
+  EXPECT_GT(full->stats().refinePasses, 2);
+  EXPECT_LT(stopped->stats().refinePasses, full->stats().refinePasses);
+  EXPECT_GE(stopped->stats().links, 0.99 * full->stats().links);
+  EXPECT_LT(early->stats().links, 0.99 * full->stats().links);  // the bound catches a stop that comes too soon
+  EXPECT_LE(diff(*stopped, *full), 0.25 * scale);
 }
