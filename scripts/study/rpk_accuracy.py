@@ -197,6 +197,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--radgather", default=os.path.join(SRC, "build", "bin", "radgather"))
     ap.add_argument("--out", default="out/rpk-accuracy")
+    ap.add_argument("--reuse", action="store_true", help="take a run's figures and output from --out when present")
     a = ap.parse_args()
     for f in (a.rpk, a.scene, a.radgather):
         if not os.path.isfile(f):
@@ -204,59 +205,82 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     rows = []
 
+    def cached(tag, out, run):
+        """run() -> dict, kept beside its output `out` as TAG.json; --reuse takes it from there."""
+        meta = os.path.join(a.out, tag + ".json")
+        if a.reuse and os.path.isfile(meta) and os.path.isfile(out):
+            print("[rpk-accuracy] reusing " + meta, file=sys.stderr, flush=True)
+            return json.load(open(meta))
+        m = run()
+        json.dump(m, open(meta, "w"))
+        return m
+
     def rpk(eps, iters, tag):
         wrl = os.path.join(a.out, "rpk-%s.wrl" % tag)
-        print("[rpk-accuracy] rpk eps %g, %d iterations" % (eps, iters), file=sys.stderr, flush=True)
-        wall, mib = timed([a.rpk, a.scene, "-raytracing-method", "none", "-iterations", str(iters),
-                           "-radiance-method", "Galerkin", "-gr-link-error-threshold", repr(eps),
-                           "-gr-min-elem-area", repr(a.rpk_min_area), "-brightness-adjust", "-6",
-                           "-radiance-model-savefile", wrl], os.path.join(a.out, "rpk-%s.log" % tag))
-        log = os.path.join(a.out, "rpk-%s.log" % tag)
-        links = None
-        for line in open(log, errors="replace"):  # the last statistics block it printed
-            if line.startswith("Nr. interactions:"):
-                links = int(line.split(":")[1])
-        os.remove(log)  # it dumps the element hierarchy every iteration
-        return wrl, wall, mib, links
 
-    fine_wrl, fw, fm, fl = rpk(a.rpk_eps / 4, 20, "ref")
-    coarse_wrl, cw, cm, cl = rpk(a.rpk_eps, 10, "run")
+        def run():
+            print("[rpk-accuracy] rpk eps %g, %d iterations" % (eps, iters), file=sys.stderr, flush=True)
+            log = os.path.join(a.out, "rpk-%s.log" % tag)
+            wall, mib = timed([a.rpk, a.scene, "-raytracing-method", "none", "-iterations", str(iters),
+                               "-radiance-method", "Galerkin", "-gr-link-error-threshold", repr(eps),
+                               "-gr-min-elem-area", repr(a.rpk_min_area), "-brightness-adjust", "-6",
+                               "-radiance-model-savefile", wrl], log)
+            m = {"wall": wall, "rss": mib, "links": None, "cpu": None}
+            for line in open(log, errors="replace"):  # its last statistics block
+                if line.startswith("Nr. interactions:"):
+                    m["links"] = int(line.split(":")[1])
+                elif line.startswith("CPU time:"):
+                    m["cpu"] = float(line.split(":")[1].split()[0])
+            os.remove(log)  # it dumps the element hierarchy every iteration
+            return m
+        return wrl, cached("rpk-" + tag, wrl, run)
+
+    fine_wrl, fm = rpk(a.rpk_eps / 4, 20, "ref")
+    coarse_wrl, cm = rpk(a.rpk_eps, 10, "run")
     e = rpk_error(fine_wrl, coarse_wrl)
-    rows.append(dict(program="rpk (Galerkin, 10 it.)", threads=1, eps=a.rpk_eps, wall=cw, rss=cm, links=cl, **e))
-    rows.append(dict(program="rpk reference (20 it.)", threads=1, eps=a.rpk_eps / 4, wall=fw, rss=fm, links=fl,
-                     leaves=None))
+    rows.append(dict(program="rpk (Galerkin, 10 it.)", threads=1, eps=a.rpk_eps, **cm, **e))
+    rows.append(dict(program="rpk reference (20 it.)", threads=1, eps=a.rpk_eps / 4, **fm, leaves=None))
 
     def rg(eps, tag):
-        vtp, st = os.path.join(a.out, "rg-%s.vtp" % tag), os.path.join(a.out, "rg-%s.json" % tag)
-        print("[rpk-accuracy] RadGather eps %g" % eps, file=sys.stderr, flush=True)
-        wall, mib = timed([a.radgather, "solve", a.scene, "--eps", repr(eps), "--min-area", repr(a.rpk_min_area),
-                           "--clustering", "on", "--contact-gap", "0", "--oracle", "error", "--threads",
-                           str(a.threads), "--out", vtp, "--stats", st], os.path.join(a.out, "rg-%s.log" % tag))
-        return vtp, wall, mib, json.load(open(st))["radiosity"]
+        vtp = os.path.join(a.out, "rg-%s.vtp" % tag)
+
+        def run():
+            print("[rpk-accuracy] RadGather eps %g" % eps, file=sys.stderr, flush=True)
+            st = os.path.join(a.out, "rg-%s.stats.json" % tag)
+            wall, mib = timed([a.radgather, "solve", a.scene, "--eps", repr(eps), "--min-area", repr(a.rpk_min_area),
+                               "--clustering", "on", "--contact-gap", "0", "--oracle", "error", "--threads",
+                               str(a.threads), "--out", vtp, "--stats", st], os.path.join(a.out, "rg-%s.log" % tag))
+            s = json.load(open(st))
+            return {"wall": wall, "rss": mib, "links": s["radiosity"]["links"], "cpu": None,
+                    "solver": s["time_s"]["radiosity_total"]}
+        return vtp, cached("rg-" + tag, vtp, run)
 
     eps_list = [float(x) for x in a.rg_eps.split(",")]
     ref_eps = min(eps_list) / 4
-    ref_vtp, rw, rm, rs = rg(ref_eps, "ref")
+    ref_vtp, rm = rg(ref_eps, "ref")
     for eps in eps_list:
-        vtp, wall, mib, s = rg(eps, "%g" % eps)
-        rows.append(dict(program="RadGather (--oracle error)", threads=a.threads, eps=eps, wall=wall, rss=mib,
-                         links=s["links"], **rg_error(ref_vtp, vtp)))
-    rows.append(dict(program="RadGather reference", threads=a.threads, eps=ref_eps, wall=rw, rss=rm, links=rs["links"],
-                     leaves=None))
+        vtp, m = rg(eps, "%g" % eps)
+        rows.append(dict(program="RadGather (--oracle error)", threads=a.threads, eps=eps, **m, **rg_error(ref_vtp, vtp)))
+    rows.append(dict(program="RadGather reference", threads=a.threads, eps=ref_eps, **rm, leaves=None))
     json.dump(rows, open(os.path.join(a.out, "accuracy.json"), "w"), indent=1)
     L = ["# Radiosity solutions at equal accuracy: RadGather and RenderPark (rpkCpp)", "",
          "Scene `%s`. Each solution against its own program's solution at a quarter of its threshold: "
-         "leaf-centroid luminance, area-weighted, emitters left out (scripts/study/rpk_accuracy.py)." % a.scene, "",
-         "| program | threads | eps | links | leaves | wall (s) | peak RSS (MiB) | rel. L1 | rel. L2 | mean / reference | points matched | area matched |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "leaf-centroid luminance, area-weighted, emitters left out (scripts/study/rpk_accuracy.py). "
+         "Solver: RadGather's radiosity_total; rpk's own CPU time of its solver (its wall time here includes "
+         "writing the VRML model after every iteration, which this comparison needs and scripts/rpk-compare.sh "
+         "does not do)." % a.scene, "",
+         "| program | threads | eps | links | leaves | wall (s) | solver (s) | peak RSS (MiB) | rel. L1 | rel. L2 | mean / reference | points matched | area matched |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        r["solver_s"] = "%.1f" % (r.get("solver") or r.get("cpu")) if (r.get("solver") or r.get("cpu")) else "-"
         if r.get("leaves") is None:
-            L.append("| %s | %d | %g | %s | - | %.1f | %.0f | (reference) | | | | |" % (
-                r["program"], r["threads"], r["eps"], format(r["links"], ",") if r.get("links") else "-", r["wall"], r["rss"]))
+            L.append("| %s | %d | %g | %s | - | %.1f | %s | %.0f | (reference) | | | | |" % (
+                r["program"], r["threads"], r["eps"], format(r["links"], ",") if r.get("links") else "-", r["wall"],
+                r["solver_s"], r["rss"]))
             continue
-        L.append("| %s | %d | %g | %s | %s | %.1f | %.0f | %.2f%% | %.2f%% | %.4f | %d / %d | %.1f%% |" % (
+        L.append("| %s | %d | %g | %s | %s | %.1f | %s | %.0f | %.2f%% | %.2f%% | %.4f | %d / %d | %.1f%% |" % (
             r["program"], r["threads"], r["eps"], format(r["links"], ",") if r.get("links") else "-",
-            format(r["leaves"], ","), r["wall"], r["rss"], 100 * r["rel_l1"], 100 * r["rel_l2"], r["mean"],
+            format(r["leaves"], ","), r["wall"], r["solver_s"], r["rss"], 100 * r["rel_l1"], 100 * r["rel_l2"], r["mean"],
             r["matched"], r["points"], 100 * r["area_matched"]))
     open(os.path.join(a.out, "report.md"), "w").write("\n".join(L) + "\n")
     print("\n".join(L))
