@@ -176,7 +176,7 @@ public:
   const RGB& indirectRadiance(int e) const { return indirectL_[size_t(e)]; }
   /// L~ - L~e read at the point y of leaf `leaf` (on its plane): the leaf's average, plus, once
   /// enableLinearRead() has run, a linear term that integrates to 0 over the leaf
-  /// (GatherOptions::linearRead).
+  /// (GatherOptions::read).
   RGB indirectAt(int leaf, const Vec3& y) const {
     const RGB& a = indirectL_[size_t(leaf)];
     if (linear_.empty()) return a;

@@ -522,15 +522,10 @@ void RadiositySolver::refinePass(bool& changed) {
     work.swap(pending);
     progress();
   }
-  if (store.size() + extra.size() > store.capacity()) {
-    // Room for the next passes, which split less, so that they append without a copy (room
-    // never written is not resident: it costs address space, not memory).
-    std::vector<Link> grown;
-    grown.reserve(size_t(double(store.size() + extra.size()) * 1.5) + 1024);
-    grown.insert(grown.end(), store.begin(), store.end());
-    std::vector<Link>().swap(store);
-    store.swap(grown);
-  }
+  // Room for the next passes, which split less, so that they append without a copy (room
+  // never written is not resident: it costs address space, not memory).
+  if (store.size() + extra.size() > store.capacity())
+    store.reserve(size_t(double(store.size() + extra.size()) * 1.5) + 1024);
   store.insert(store.end(), extra.begin(), extra.end());
 }
 
