@@ -90,4 +90,35 @@ static void BM_FormFactor(benchmark::State& st) {
 }
 BENCHMARK(BM_FormFactor)->Arg(1)->Arg(2)->Arg(3)->Arg(4);
 
+// The contour's angle per edge: edgeAngle against std::atan2 on the same pairs (|cross|, dot)
+// of random vectors (the ratio of the two is what counts, in one run).
+namespace {
+const std::vector<std::pair<double, double>>& anglePairs() {
+  static const std::vector<std::pair<double, double>> v = [] {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> g;
+    std::vector<std::pair<double, double>> out;
+    for (int i = 0; i < 1 << 12; ++i) {
+      const Vec3 p(g(rng), g(rng), g(rng)), q(g(rng), g(rng), g(rng));
+      out.push_back({glm::length(glm::cross(p, q)), glm::dot(p, q)});
+    }
+    return out;
+  }();
+  return v;
+}
+template <class F> void angleLoop(benchmark::State& st, F&& f) {
+  const auto& v = anglePairs();
+  for (auto _ : st) {
+    double sum = 0;
+    for (const auto& [s, c] : v) sum += f(s, c);
+    benchmark::DoNotOptimize(sum);
+  }
+  st.counters["angles_per_s"] = benchmark::Counter(double(st.iterations() * v.size()), benchmark::Counter::kIsRate);
+}
+}  // namespace
+static void BM_EdgeAngle(benchmark::State& st) { angleLoop(st, [](double s, double c) { return edgeAngle(s, c); }); }
+BENCHMARK(BM_EdgeAngle);
+static void BM_StdAtan2(benchmark::State& st) { angleLoop(st, [](double s, double c) { return std::atan2(s, c); }); }
+BENCHMARK(BM_StdAtan2);
+
 BENCHMARK_MAIN();

@@ -61,29 +61,50 @@ double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p) {
   return projectedSolidAngle(x, n, p, FrontTest(p));
 }
 
+namespace {
+// Lambert's sum over the contour of vertex vectors L[0..m) (relative to x), for unit normal n.
+// For a tiny edge gamma_k ~ |P x Q| / (P.Q) and the term stays well defined; an edge of zero
+// length contributes nothing.
+double lambertSum(const Vec3* L, int m, const Vec3& n) {
+  double sum = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const Vec3& P = L[k];
+    const Vec3& Q = L[k + 1 < m ? k + 1 : 0];
+    const Vec3 c = glm::cross(P, Q - P);  // = P x Q, see above
+    const double s = glm::length(c);
+    if (!(s > 0.0)) continue;
+    sum += edgeAngle(s, glm::dot(P, Q)) * (glm::dot(c, n) / s);
+  }
+  return sum;
+}
+}  // namespace
+
 double projectedSolidAngle(const Vec3& x, const Vec3& n, const Polygon& p, const FrontTest& front) {
   if (!front(x)) return 0.0;
   double nl = glm::length(n);
   if (!(nl > 0.0) || !std::isfinite(nl)) return 0.0;
-  Vec3 nz = n / nl, t, b;
-  makeFrame(nz, t, b);
+  const Vec3 nz = n / nl;
+  // Lambert: (1/2) sum_k gamma_k (n . c_k), gamma_k = angle(P,Q), c_k = (P x Q)/|P x Q|. When no
+  // vertex is below x's tangent plane (the common case) nothing is clipped and the sum is taken
+  // on the vertex vectors as they are; else on the polygon clipped in x's frame, where n is z.
   Vec3 L[8];
-  int m = clipToUpperHalfSpace(x, t, b, nz, p, L);
-  if (m < 3) return 0.0;
-  // Lambert: (1/2) sum_k gamma_k (n . c_k), gamma_k = angle(P,Q), c_k = (P x Q)/|P x Q|; in the
-  // local frame n . c_k is c_k.z. For a tiny edge gamma_k ~ |P x Q| / (P.Q) and the term stays
-  // well defined; an edge of zero length contributes nothing.
-  double sum = 0.0;
-  for (int k = 0; k < m; ++k) {
-    const Vec3& P = L[k];
-    const Vec3& Q = L[(k + 1) % m];
-    Vec3 c = glm::cross(P, Q - P);  // = P x Q, see above
-    double s = glm::length(c);
-    if (!(s > 0.0)) continue;
-    sum += std::atan2(s, glm::dot(P, Q)) * (c.z / s);
+  bool below = false;
+  for (int k = 0; k < p.n; ++k) {
+    L[k] = p.v[size_t(k)] - x;
+    below |= glm::dot(L[k], nz) < 0.0;
   }
-  // The clipped polygon is convex and seen from its front, so all of its contour winds the same
-  // way: |sum| is the projected solid angle whatever the orientation of the frame.
+  double sum;
+  if (!below) {
+    sum = lambertSum(L, p.n, nz);
+  } else {
+    Vec3 t, b;
+    makeFrame(nz, t, b);
+    const int m = clipToUpperHalfSpace(x, t, b, nz, p, L);
+    if (m < 3) return 0.0;
+    sum = lambertSum(L, m, Vec3(0, 0, 1));
+  }
+  // The polygon (clipped or not) is convex and seen from its front, so all of its contour winds
+  // the same way: |sum| is the projected solid angle whatever the orientation of the frame.
   double psa = 0.5 * std::fabs(sum);
   if (!std::isfinite(psa)) return 0.0;
   return std::min(psa, kPi);

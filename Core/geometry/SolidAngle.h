@@ -34,6 +34,40 @@ S triangleSolidAngleIn(const glm::vec<3, S>& x, const glm::vec<3, S>& a, const g
   return std::isfinite(omega) ? omega : S(0);
 }
 
+/// The angle between two vectors from the length of their cross product s >= 0 and their dot
+/// product c: atan2(s, c) in [0, pi], within 2 ulp of std::atan2 (Geometry.EdgeAngle*), without
+/// its special cases. Lambert's contour sum takes one per edge, and glibc's atan2 was a fifth of
+/// a big solve's time. The branch (s against |c|, the sign of c) leaves atan t, t in [0, 1]; past
+/// 1/2, atan t = pi/4 + atan((t - 1)/(t + 1)); on |t| <= 1/2, atan t = t + t^3 R(t^2), R a
+/// degree-11 Chebyshev fit on [0, 1/4] (mpmath, 50 digits; error 7e-17, under the rounding).
+/// NaN in gives NaN out; s = c = 0 gives 0.
+inline double edgeAngle(double s, double c) {
+  const double a = std::fabs(c);
+  const bool steep = s > a;  // past pi/4: atan2 = pi/2 - atan(a/s)
+  const double num = steep ? a : s, den = steep ? s : a;
+  // Reduced to t in [0, 1/2]; above that t -> (t - 1)/(t + 1), formed from num and den, whose
+  // difference is then exact (Sterbenz), and p = pi/4 + atan of it.
+  const bool shift = 2 * num > den;
+  const double t = shift ? (num - den) / (num + den) : den != 0 ? num / den : num;  // (den = 0: s = c = 0)
+  const double z = t * t;
+  // R by Estrin's scheme (a chain of four multiply-adds instead of Horner's eleven).
+  const double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+  const double r01 = -0.33333333333333326 + 0.199999999999916 * z, r23 = -0.14285714284106285 + 0.11111110990139533 * z;
+  const double r45 = -0.09090904370311348 + 0.07692198451257941 * z, r67 = -0.06665052856794013 + 0.058664967492257074 * z;
+  const double r89 = -0.05157516225552972 + 0.04283578705573422 * z, rab = -0.02895352123252625 + 0.011152908092096216 * z;
+  const double r = (r01 + r23 * z2) + (r45 + r67 * z2) * z4 + (r89 + rab * z2) * z8;
+  const double p = t + t * z * r;  // atan t
+  // The angle is k pi/4 +- p (k from the branch), with k pi/4 as a double and its remainder.
+  static constexpr double hi[5] = {0, 0.7853981633974483, 1.5707963267948966, 2.356194490192345, 3.141592653589793};
+  static constexpr double lo[5] = {0, 3.061616997868383e-17, 6.123233995736766e-17, 9.184850993605148e-17,
+                                   1.2246467991473532e-16};
+  // s <= |c|: k = shift, +p; steep: k = 2 - shift, -p; c < 0 mirrors: k -> 4 - k, p -> -p.
+  int k = steep ? 2 - int(shift) : int(shift);
+  bool plus = !steep;
+  if (c < 0) { k = 4 - k; plus = !plus; }
+  return hi[k] + ((plus ? p : -p) + lo[k]);
+}
+
 /// Projected solid angle of polygon p seen from x with unit normal n: the integral over p's
 /// solid angle of max(cos(theta_x), 0), which equals pi * F(dA_x -> p) for unoccluded p.
 /// Lambert's contour formula (1760): (1/2) * sum_k gamma_k (n . c_k) over the edges of p
