@@ -139,7 +139,7 @@ void RadiositySolver::sweep() {
   else if (linEmit_.size() != size_t(ne)) linEmit_.assign(size_t(ne), RGB(0.0));
   tbb::parallel_for(0, ne, [&](int e) {
     RGB g(0.0), ge(0.0), gc(0.0);
-    const Vec3 centroid = sol_.clustered() ? sol_.elements_[e].poly.centroid() : Vec3(0.0);
+    const Vec3 centroid = sol_.clustered() ? sol_.sourceCentroid(e) : Vec3(0.0);
     for (int i = sol_.linkOffset_[size_t(e)]; i < sol_.linkOffset_[size_t(e) + 1]; ++i) {
       const Link& l = sol_.links_[i];
       if (l.fromCluster()) {

@@ -297,6 +297,8 @@ void RadiositySolution::pullClusters() {
       lmax = std::max(lmax, e.L.maxc());
       const double aw = e.area * (exposure_.empty() ? 1.0 : exposure_[size_t(p)]);
       const RGB al = e.L * aw;
+      seenPatch_[size_t(p)].aw = aw;
+      seenPatch_[size_t(p)].L = e.L;
       for (int a = 0; a < 3; ++a) {
         const double up = std::max(e.normal[a], 0.0), down = std::max(-e.normal[a], 0.0);
         sum[size_t(a)] += al * up;
@@ -384,8 +386,11 @@ void RadiositySolution::prepareSeen() {
     }
     seenOffset_[size_t(c) + 1] = int(seenNodes_.size());
   }
-  patchCentroid_.resize(mesh_ ? mesh_->patches.size() : 0);
-  for (size_t p = 0; p < patchCentroid_.size(); ++p) patchCentroid_[p] = elements_[p].poly.centroid();
+  seenPatch_.resize(mesh_ ? mesh_->patches.size() : 0);
+  for (size_t p = 0; p < seenPatch_.size(); ++p) {
+    seenPatch_[p].centroid = elements_[p].poly.centroid();
+    seenPatch_[p].normal = elements_[p].normal;
+  }
 }
 
 template <class ReceiverFactor>
@@ -397,16 +402,15 @@ RGB RadiositySolution::radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv)
   for (int i = 0; i < m; ++i) {
     const int k = nodes[i];
     if (k < 0) {
-      const Element& e = elements_[size_t(-1 - k)];
-      const Vec3 w = x - patchCentroid_[size_t(-1 - k)];
+      const SeenPatch& e = seenPatch_[size_t(-1 - k)];
+      const Vec3 w = x - e.centroid;
       const double d2 = glm::dot(w, w);
       if (!(d2 > 0)) continue;
       const double len = std::sqrt(d2);
       const Vec3 u = w / len;
       const double g = std::max(0.0, glm::dot(e.normal, u)) * recv(u) / d2;
-      const double aw = e.area * (exposure_.empty() ? 1.0 : exposure_[size_t(-1 - k)]);
-      num += e.L * (aw * g);
-      den += aw * g;
+      num += e.L * (e.aw * g);
+      den += e.aw * g;
       continue;
     }
     const Vec3 w = x - nodeCentre_[size_t(k)];
@@ -439,8 +443,10 @@ RGB RadiositySolution::clusterRadianceSeenByCluster(int c, int r) const {
 }
 
 Vec3 RadiositySolution::sourceCentroid(int32_t s) const {
-  if (!isClusterRef(s)) return elements_[size_t(s)].poly.centroid();
-  const Bounds& b = clusters_.node(clusterOfRef(s)).box;
+  if (!isClusterRef(s)) return size_t(s) < centroid_.size() ? centroid_[size_t(s)] : elements_[size_t(s)].poly.centroid();
+  const int c = clusterOfRef(s);
+  if (size_t(c) < nodeCentre_.size()) return nodeCentre_[size_t(c)];  // (prepareSeen: the same numbers)
+  const Bounds& b = clusters_.node(c).box;
   return 0.5 * (b.lo + b.hi);
 }
 
@@ -452,6 +458,9 @@ void RadiositySolution::buildIndex() {
                    [&](const Link& a, const Link& b) { return key(a.receiver) < key(b.receiver); });
   firstChild_.resize(elements_.size());
   for (size_t i = 0; i < elements_.size(); ++i) firstChild_[i] = elements_[i].firstChild;
+  const size_t known = std::min(centroid_.size(), elements_.size());  // (elements are only appended)
+  centroid_.resize(elements_.size());
+  tbb::parallel_for(known, elements_.size(), [&](size_t i) { centroid_[i] = elements_[i].poly.centroid(); });
   linkOffset_.assign(elements_.size() + size_t(clusters_.size()) + 1, 0);
   clusterLinks_ = clusterReceiverLinks_ = 0;
   for (const Link& l : links_) {

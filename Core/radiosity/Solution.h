@@ -200,6 +200,10 @@ private:
   /// locateLeaf's descent reads 4 bytes a level rather than an Element's cache lines (it was a
   /// quarter of nee's render time on the Cornell box).
   std::vector<int32_t> firstChild_;
+  /// Per element, its polygon's centroid, kept by buildIndex for sourceCentroid (the sweeps ask
+  /// for the centroids of every cluster link's ends, and a quad's area centroid takes square
+  /// roots); elements made since are computed on demand, the same numbers.
+  std::vector<Vec3> centroid_;
   ClusterTree clusters_;
   /// Per cluster: sum of A L max(n_a, 0) for the axes x+, y+, z+, x-, y-, z-, and (7th) of A L.
   std::vector<std::array<RGB, 7>> clusterL_;
@@ -208,9 +212,19 @@ private:
   std::vector<double> clusterLmax_;
   std::vector<double> clusterLmean_, clusterLdev_;
   /// radianceSeen's geometry, prepared by pullClusters: per cluster its nodes kSeenDepth levels
-  /// down (CSR, in the order of the walk), each node's box centre, and each patch's centroid.
+  /// down (CSR, in the order of the walk), each node's box centre, and per patch what it reads
+  /// of the patch in one place (its centroid and normal; its area times exposure and its
+  /// radiance, refreshed by pullClusters): 80 bytes where an Element's lines, the exposure and
+  /// the centroid were four reads apart (the sweeps of a big scene walk these for every link
+  /// from a cluster).
   std::vector<int> seenOffset_, seenNodes_;
-  std::vector<Vec3> nodeCentre_, patchCentroid_;
+  std::vector<Vec3> nodeCentre_;
+  struct SeenPatch {
+    Vec3 centroid, normal;
+    double aw;
+    RGB L;
+  };
+  std::vector<SeenPatch> seenPatch_;
   void prepareSeen();
   std::vector<double> exposure_;  ///< per patch (empty: all 1)
   size_t clusterLinks_ = 0;    ///< links with a cluster source (counted by buildIndex)
