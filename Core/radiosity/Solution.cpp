@@ -197,11 +197,19 @@ template <class Value> void RadiositySolution::pushToPatches(Value&& value, std:
   // z-) of value * A_R f / P(u) |u_a| for a cluster (spread by orientation below), or straight to
   // a patch as value * A_R f / A_patch.
   std::vector<std::array<RGB, 6>> bins(static_cast<size_t>(nc));
-  auto frac = [&](int32_t node, const Link* l, double& f) {
+  // A node's fraction of a link is A_R pushWeight / norm, and pushWeight is the node's projected
+  // area toward the source times the source's toward the node over d^2: the node's own factor is
+  // what the bins (P below) or the patch's area then divide out, so it is left out here. Returns
+  // the rest, with u the unit vector from the node to the source; false where nothing is pushed.
+  auto share = [&](const Vec3& at, const Link* l, Vec3& u, double& rest) {
     const size_t i = size_t(l - links_.data()) - first;
-    const ClusterNode& nr = clusters_.node(clusterOfRef(l->receiver));
-    if (norm[i] > 0) { f = nr.area * pushWeight(node, *l) / norm[i]; return true; }
-    return false;
+    if (!(norm[i] > 0)) return false;
+    const Vec3 d = sourceCentroid(l->source) - at;
+    const double d2 = glm::dot(d, d);
+    if (!(d2 > 0)) return false;
+    u = d / std::sqrt(d2);
+    rest = clusters_.node(clusterOfRef(l->receiver)).area * endpointProjectedArea(l->source, -u) / (d2 * norm[i]);
+    return true;
   };
   tbb::parallel_for(0, nc, [&](int c) {
     std::array<RGB, 6> b;
@@ -210,17 +218,13 @@ template <class Value> void RadiositySolution::pushToPatches(Value&& value, std:
     for (int up = 0; up < kPushDepth && r >= 0; ++up) r = clusters_.node(r).parent;
     if (r >= 0) {
       const ClusterNode& nd = clusters_.node(c);
+      const Vec3 centre = sourceCentroid(clusterRef(c));
       auto [lb, le] = linksOfCluster(r);
       for (const Link* l = lb; l != le; ++l) {
-        double f;
-        if (!frac(clusterRef(c), l, f)) continue;
-        const Vec3 y = sourceCentroid(l->source), d = y - 0.5 * (nd.box.lo + nd.box.hi);
-        const double len = glm::length(d);
-        if (!(len > 0)) continue;
-        const Vec3 u = d / len;
-        const double P = axisProjection(nd.axisArea, u);
-        if (!(P > 0)) continue;
-        const RGB v = val[size_t(l - links_.data()) - first] * (f / P);
+        Vec3 u;
+        double rest;
+        if (!share(centre, l, u, rest) || !(axisProjection(nd.axisArea, u) > 0)) continue;
+        const RGB v = val[size_t(l - links_.data()) - first] * rest;
         for (int a = 0; a < 3; ++a) b[size_t(u[a] > 0 ? a : a + 3)] += v * std::abs(u[a]);
       }
     }
@@ -236,6 +240,7 @@ template <class Value> void RadiositySolution::pushToPatches(Value&& value, std:
     if (c < 0) return;
     const Element& e = elements_[size_t(p)];
     const Vec3& n = e.normal;
+    const Vec3 at = sourceCentroid(p);
     RGB g(0.0);
     for (int a = 0; a < 3; ++a)
       g += bins[size_t(c)][size_t(a)] * std::max(0.0, n[a]) + bins[size_t(c)][size_t(a) + 3] * std::max(0.0, -n[a]);
@@ -244,8 +249,9 @@ template <class Value> void RadiositySolution::pushToPatches(Value&& value, std:
     for (int up = 1; up <= kPushDepth && r >= 0; ++up, r = clusters_.node(r).parent) {
       auto [lb, le] = linksOfCluster(r);
       for (const Link* l = lb; l != le; ++l) {
-        double f;
-        if (frac(int32_t(p), l, f)) g += val[size_t(l - links_.data()) - first] * (f / e.area);
+        Vec3 u;
+        double rest;
+        if (share(at, l, u, rest)) g += val[size_t(l - links_.data()) - first] * (rest * std::max(0.0, glm::dot(n, u)));
       }
     }
     perPatch[size_t(p)] = g;
