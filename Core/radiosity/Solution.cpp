@@ -172,12 +172,19 @@ double RadiositySolution::endpointProjectedArea(int32_t s, const Vec3& u) const 
   return e.area * std::max(0.0, glm::dot(e.normal, u));
 }
 
-double RadiositySolution::pushWeight(int32_t node, const Link& l) const {
-  const Vec3 d = sourceCentroid(l.source) - sourceCentroid(node);
+bool RadiositySolution::sourceWeight(const Vec3& at, const Link& l, Vec3& u, double& w) const {
+  const Vec3 d = sourceCentroid(l.source) - at;
   const double d2 = glm::dot(d, d);
-  if (!(d2 > 0)) return 0;
-  const Vec3 u = d / std::sqrt(d2);
-  return endpointProjectedArea(node, u) * endpointProjectedArea(l.source, -u) / d2;
+  if (!(d2 > 0)) return false;
+  u = d / std::sqrt(d2);
+  w = endpointProjectedArea(l.source, -u) / d2;
+  return true;
+}
+
+double RadiositySolution::pushWeight(int32_t node, const Link& l) const {
+  Vec3 u;
+  double w;
+  return sourceWeight(sourceCentroid(node), l, u, w) ? endpointProjectedArea(node, u) * w : 0.0;
 }
 
 template <class Value> void RadiositySolution::pushToPatches(Value&& value, std::vector<RGB>& perPatch) const {
@@ -203,12 +210,9 @@ template <class Value> void RadiositySolution::pushToPatches(Value&& value, std:
   // the rest, with u the unit vector from the node to the source; false where nothing is pushed.
   auto share = [&](const Vec3& at, const Link* l, Vec3& u, double& rest) {
     const size_t i = size_t(l - links_.data()) - first;
-    if (!(norm[i] > 0)) return false;
-    const Vec3 d = sourceCentroid(l->source) - at;
-    const double d2 = glm::dot(d, d);
-    if (!(d2 > 0)) return false;
-    u = d / std::sqrt(d2);
-    rest = clusters_.node(clusterOfRef(l->receiver)).area * endpointProjectedArea(l->source, -u) / (d2 * norm[i]);
+    double w;
+    if (!(norm[i] > 0) || !sourceWeight(at, *l, u, w)) return false;
+    rest = clusters_.node(clusterOfRef(l->receiver)).area * w / norm[i];
     return true;
   };
   tbb::parallel_for(0, nc, [&](int c) {

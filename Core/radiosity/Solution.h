@@ -167,6 +167,10 @@ private:
   /// A node's (cluster or patch) weight in the spread of a cluster receiver's link: its projected
   /// area toward the source's centre, times the source's toward it, over the squared distance.
   double pushWeight(int32_t node, const Link& l) const;
+  /// pushWeight's factor of the source, seen from a node centred at `at`: the source's projected
+  /// area toward it over the squared distance, with u the unit vector from `at` to the source.
+  /// False (and nothing set) where `at` is the source's centre.
+  bool sourceWeight(const Vec3& at, const Link& l, Vec3& u, double& w) const;
   /// clusterRadianceSeen's sum, with recv(u) the receiver's factor toward u (unit, from a node
   /// to x).
   template <class ReceiverFactor> RGB radianceSeen(int c, const Vec3& x, ReceiverFactor&& recv) const;

@@ -52,10 +52,10 @@ TEST(Geometry, UniformQuadSamplingMeanIsCentroid) {
 // edgeAngle (geometry/SolidAngle.h) against std::atan2, in units of the last place of atan2's
 // result, over 2 million pairs: ratios s/|c| log-uniform over 1e-12..1e12 (every branch: the
 // polynomial, the pi/4 shift past 1/2, the swap past 1, the c < 0 side), magnitudes over
-// 1e-150..1e150, and ratios near tan(pi/8), 1 and tan(3pi/8). glibc's atan2 is within 1 ulp of
+// 1e-150..1e150, and ratios near the branch points 1/2, 1 and 2. glibc's atan2 is within 1 ulp of
 // the exact angle; the largest difference seen is 2 ulp, at results just under 1/2, where an
 // ulp of pi/4 (added in the shift) is two of the result. The z^2 coefficient off by 1e-13 of
-// its value fails (measured: 12 ulp).
+// its value fails (measured: 13 ulp).
 TEST(Geometry, EdgeAngleMatchesAtan2ToTwoUlp) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
@@ -67,8 +67,8 @@ TEST(Geometry, EdgeAngleMatchesAtan2ToTwoUlp) {
   for (int i = 0; i < 2000000; ++i) {
     double ratio;
     const double near = 1 + (u(rng) - 0.5) * 1e-6;
-    if (i % 4 == 3) ratio = 0.41421356237309503 * near;  // tan(pi/8), below the swap
-    else if (i % 4 == 2) ratio = (i % 8 < 4 ? 1 : 2.4142135623730949) * near;  // the swap; tan(3pi/8)
+    if (i % 4 == 3) ratio = 0.5 * near;  // the shift below the swap
+    else if (i % 4 == 2) ratio = (i % 8 < 4 ? 1 : 2) * near;  // the swap; the shift above it
     else ratio = std::pow(10.0, 24 * u(rng) - 12);
     const double mag = std::pow(10.0, 300 * u(rng) - 150);
     const double c = (i % 16 < 8 ? 1 : -1) * mag;
