@@ -133,10 +133,13 @@ template <class V> void visitOptions(GatherOptions& o, V& v) {
            o.nearFactor);
   using Read = GatherOptions::Read;
   v.choice(OptionInfo{"read", "Read",
-                      "nee: a hemisphere hit reads the solution's leaf average (flat) or the average plus a linear "
-                      "term fitted through the leaf's corners, which integrates to 0 over the leaf (linear; the "
-                      "other estimators read the average)"},
-           o.read, std::vector<std::pair<std::string, Read>>{{"flat", Read::Flat}, {"linear", Read::Linear}});
+                      "nee: a hemisphere hit reads the solution's leaf average (flat), or the average plus a "
+                      "linear term fitted through the leaf's corner values, which integrates to 0 over the leaf: "
+                      "corners from the neighbouring leaves' averages (linear) or from a point gather over the "
+                      "leaf's links, with 16 rays for each partly visible emitter (gathered); the other "
+                      "estimators read the average"},
+           o.read, std::vector<std::pair<std::string, Read>>{
+                       {"flat", Read::Flat}, {"linear", Read::Linear}, {"gathered", Read::Gathered}});
   v.number(OptionInfo{"unbiased", "UnbiasedProbability",
                       "nee: probability that a hit continues the path instead of reading the solution, which then "
                       "serves as a control variate: the image converges to the path-traced one (0: off)",

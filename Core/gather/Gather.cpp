@@ -73,7 +73,8 @@ Gatherer::Gatherer(const RadiositySolution& s, GatherOptions opt) : s_(s), opt_(
   info_ = &findEstimator(opt_.estimator);
   opt_.estimator = info_->name;  // canonical spelling
   kernel_ = std::make_unique<GatherKernel>(s_, opt_.occludedWeight, info_->indirectTables, opt_.controlTerms);
-  if (opt_.read == GatherOptions::Read::Linear && opt_.estimator == "nee") kernel_->enableLinearRead();
+  if (opt_.read != GatherOptions::Read::Flat && opt_.estimator == "nee")
+    kernel_->enableLinearRead(opt_.read == GatherOptions::Read::Gathered, opt_.seed);
   if (info_->make) estimator_ = info_->make(*kernel_, opt_);
   else display_ = info_->makeDisplay(*kernel_, opt_);
 }

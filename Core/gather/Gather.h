@@ -88,8 +88,16 @@ struct GatherOptions {
   /// 0.685% in the occluded room and 0.993% to 0.981% in the office, at the same render time
   /// (wall ratio 0.99). The other estimators ignore it (their hemisphere and link samples read
   /// the leaf's average, as the paper's do).
-  enum class Read { Flat, Linear };
-  Read read = Read::Linear;
+  /// Gathered (the default since 2026-12-23): linear, with each corner's value from a point
+  /// gather over the leaf's links (GatherKernel::cornerRadianceByPointGather: the leaf's average
+  /// times the gather's ratio at the corner to the corners' mean, a partly visible
+  /// emitter's visibility measured there by 16 rays). A corner on
+  /// a crease, a contact or a shadow edge, where the neighbours' averages are one-sided, then
+  /// gets the radiance's fall toward it. Measured against Mitsuba (same conditions): the bias
+  /// floor 0.902% -> 0.801% on the Cornell box, 0.685% -> 0.627% in the occluded room, 0.981% ->
+  /// 0.938% in the office, for 0.11-0.15 s of set-up on 2 threads.
+  enum class Read { Flat, Linear, Gathered };
+  Read read = Read::Gathered;
   static constexpr int kMaxNearBounces = 2;
   /// nee: the unbiased gather. At each hit where the gather would read L~, it instead
   /// continues the path with this probability P (one more nee bounce, whose own hit is treated

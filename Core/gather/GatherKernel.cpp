@@ -8,6 +8,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include <tbb/parallel_for.h>
+
 namespace rg {
 
 double planeDistance(const Vec3& x, const Vec3& d, const Polygon& p, const Vec3& np) {
@@ -95,9 +97,93 @@ std::vector<std::array<RGB, 4>> GatherKernel::cornerRadiance(bool indirect) cons
   return corner;
 }
 
-void GatherKernel::enableLinearRead() {
+void GatherKernel::pointIrradiance(int leaf, const Vec3* x, int m, int rays, uint64_t stream, RGB* out) const {
   const auto& el = s_.elements();
-  const std::vector<std::array<RGB, 4>> corner = cornerRadiance(true);
+  const Vec3& n = el[size_t(leaf)].normal;
+  const RayScene& rs = s_.rayScene();
+  for (int i = 0; i < m; ++i) out[i] = RGB(0.0);
+  const int k = rays > 0 ? std::max(1, int(std::lround(std::sqrt(double(rays))))) : 0;
+  for (int a = leaf; a >= 0; a = el[size_t(a)].parent) {
+    const auto range = s_.linksOf(a);
+    for (const Link* l = range.first; l != range.second; ++l) {
+      if (!(l->vis > 0)) continue;
+      if (l->fromCluster()) {
+        for (int i = 0; i < m; ++i) out[i] += s_.sourceL(l->source, x[i]) * (kPi * double(l->F) * double(l->vis));
+        continue;
+      }
+      const Element& src = el[size_t(l->source)];
+      // The source's centroid and radius: from afar (8 radii) its projected solid angle is
+      // A cos cos / r^2 within 1.6%, the same at every point of a leaf to far better.
+      const Vec3 cs = src.poly.centroid();
+      double rad2 = 0;
+      for (int v = 0; v < src.poly.n; ++v) rad2 = std::max(rad2, glm::dot(src.poly.v[size_t(v)] - cs, src.poly.v[size_t(v)] - cs));
+      // A partly visible emitter: its visibility at each point from k x k rays to a jittered
+      // grid on it, weighted by the kernel (the shadow edges inside the leaf are where its
+      // L - Le varies most); other links keep the solver's visibility.
+      const bool cast = k > 0 && l->cls == VisClass::Partial && !src.Le.isBlack();
+      const FrontTest front(src.poly);
+      Rng rng(hashCombine(stream, uint64_t(l - s_.links().data())), 0x9e3779b9u);
+      for (int i = 0; i < m; ++i) {
+        const Vec3 dc = cs - x[i];
+        const double d2 = glm::dot(dc, dc);
+        double psa;
+        if (d2 > 64 * rad2) {
+          psa = src.area * std::max(0.0, glm::dot(dc, n)) * std::max(0.0, -glm::dot(dc, src.normal)) / (d2 * d2);
+        } else {
+          psa = projectedSolidAngle(x[i], n, src.poly, front);
+        }
+        if (!(psa > 0)) continue;
+        double v = l->vis;
+        if (cast) {
+          double gs = 0, gv = 0;
+          for (int p = 0; p < k; ++p)
+            for (int q = 0; q < k; ++q) {
+              const Vec3 y = src.poly.sampleUniform((p + rng.uniform()) / k, (q + rng.uniform()) / k,
+                                                    firstTriangle(l->source));
+              const Vec3 d = y - x[i];
+              const double r2 = glm::dot(d, d), cx = glm::dot(d, n), cy = -glm::dot(d, src.normal);
+              if (!(cx > 0 && cy > 0 && r2 > 0)) continue;
+              const double g = cx * cy / (r2 * r2);
+              gs += g;
+              if (rs.visible(x[i], n, y, src.normal)) gv += g;
+            }
+          v = gs > 0 ? gv / gs : 0.0;
+        }
+        out[i] += src.L * (v * psa);
+      }
+    }
+  }
+}
+
+std::vector<std::array<RGB, 4>> GatherKernel::cornerRadianceByPointGather(uint64_t seed) const {
+  const auto& el = s_.elements();
+  std::vector<std::array<RGB, 4>> corner = cornerRadiance(true);
+  tbb::parallel_for(size_t(0), el.size(), [&](size_t i) {
+    const Element& e = el[i];
+    if (!e.isLeaf() || !(e.area > 0)) return;
+    // The corners drawn in by 1e-4 of the way to the centroid (a point on a neighbour's edge
+    // would make Lambert's contour degenerate).
+    Vec3 x[4];
+    const Vec3 c = e.poly.centroid();
+    for (int k = 0; k < e.poly.n; ++k) x[k] = c + (1.0 - 1e-4) * (e.poly.v[size_t(k)] - c);
+    RGB P[4];
+    pointIrradiance(int(i), x, e.poly.n, kCornerRays, hashCombine(hashCombine(seed, 0x243f6a8885a308d3ULL), uint64_t(i)), P);
+    // Scaled to the leaf's average by the corners' mean (the fit's offset is the average
+    // anyway; only the corners' differences set the gradient).
+    RGB pc(0.0);
+    for (int k = 0; k < e.poly.n; ++k) pc += P[k] * (1.0 / e.poly.n);
+    const RGB& avg = indirectL_[i];
+    for (int k = 0; k < e.poly.n; ++k)
+      for (int ch = 0; ch < 3; ++ch)
+        if (pc[ch] > 0 && avg[ch] > 0) corner[i][size_t(k)][ch] = avg[ch] * P[k][ch] / pc[ch];
+  });
+  return corner;
+}
+
+void GatherKernel::enableLinearRead(bool gatheredCorners, uint64_t seed) {
+  const auto& el = s_.elements();
+  const std::vector<std::array<RGB, 4>> corner =
+      gatheredCorners ? cornerRadianceByPointGather(seed) : cornerRadiance(true);
   linear_.assign(el.size(), LinearRead{});
   for (size_t i = 0; i < el.size(); ++i) {
     const Element& e = el[i];

@@ -189,7 +189,22 @@ public:
   /// limited so that the value at every corner stays between the least and the greatest of the
   /// leaf's average and its corner values (a Barth-Jespersen limiter): never negative, and the
   /// leaf's integral is still its average's.
-  void enableLinearRead();
+  /// gatheredCorners: the corner values by a point gather (cornerRadianceByPointGather, seeded
+  /// by seed) instead of the neighbours' averages (cornerRadiance; GatherOptions::Read).
+  void enableLinearRead(bool gatheredCorners = false, uint64_t seed = 0);
+  /// Irradiance / pi at the m points x (on leaf's plane) from the links of the leaf and its
+  /// ancestors, into out: sum over links of vis * L_source * projectedSolidAngle(x -> source)
+  /// (A cos cos / r^2 from beyond 8 source radii; a cluster source: vis * pi F * its radiance
+  /// seen from x). A partly visible emitter's vis is measured at each point by about `rays`
+  /// shadow rays (a jittered grid on it, kernel-weighted, from the stream), where its light
+  /// varies most; with rays = 0, and for every other link, vis is the solver's.
+  void pointIrradiance(int leaf, const Vec3* x, int m, int rays, uint64_t stream, RGB* out) const;
+  /// Rays per partly visible emitter link at each point of cornerRadianceByPointGather.
+  static constexpr int kCornerRays = 16;
+  /// Per leaf, L - Le at each corner: the leaf's average times the point gather's ratio there to
+  /// its mean over the corners (pointIrradiance, each channel, kCornerRays), so that the gather
+  /// gives the variation's shape and the solution its level; cornerRadiance where either is 0.
+  std::vector<std::array<RGB, 4>> cornerRadianceByPointGather(uint64_t seed) const;
   /// Per leaf (other elements: zeros), L at each corner (minus Le with `indirect`): the
   /// area-weighted average over the leaves of the same input face that share that vertex.
   std::vector<std::array<RGB, 4>> cornerRadiance(bool indirect) const;

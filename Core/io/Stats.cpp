@@ -195,7 +195,7 @@ std::string renderStatsJson(const SolveReport& r, const GatherReport& g) {
                  {"mis_hemisphere", go.misHemisphere},
                  {"bounces", go.bounces},
                  {"near_factor", go.nearFactor},
-                 {"read", go.read == GatherOptions::Read::Linear ? "linear" : "flat"},
+                 {"read", go.read == GatherOptions::Read::Flat ? "flat" : go.read == GatherOptions::Read::Linear ? "linear" : "gathered"},
                  {"unbiased", go.unbiased},
                  {"control_terms", go.controlTerms},
                  {"indirect_samples", go.indirectSamples},

@@ -328,15 +328,19 @@
           (0: never).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Read" label="Read (NEE)" command="SetRead"
-                         number_of_elements="1" default_values="1">
+                         number_of_elements="1" default_values="2">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Flat"/>
           <Entry value="1" text="Linear"/>
+          <Entry value="2" text="Gathered"/>
         </EnumerationDomain>
         <Documentation>Next-event estimation: how a hemisphere hit reads the radiosity solution
           on its element. Flat: the element's average. Linear: the average plus a limited linear
           term fitted through the element's corner values, which integrates to 0 over the
-          element, so an element seen from close by gives the radiance where it is seen.</Documentation>
+          element, so an element seen from close by gives the radiance where it is seen; the
+          corners from the neighbouring elements' averages. Gathered: the same, with the corners
+          from a point gather over the element's links (16 rays for each partly visible emitter),
+          which follows creases, contacts and shadow edges.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="UnbiasedProbability" label="Unbiased Probability (NEE)"
                             command="SetUnbiasedProbability" number_of_elements="1" default_values="0">

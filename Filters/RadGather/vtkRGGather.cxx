@@ -163,7 +163,8 @@ int vtkRGGather::RequestData(vtkInformation*, vtkInformationVector** in, vtkInfo
     go.misHemisphere = this->MisHemisphere;
     go.bounces = this->Bounces;
     go.nearFactor = this->NearFactor;
-    go.read = this->Read ? rg::GatherOptions::Read::Linear : rg::GatherOptions::Read::Flat;
+    go.read = this->Read == 0 ? rg::GatherOptions::Read::Flat
+              : this->Read == 1 ? rg::GatherOptions::Read::Linear : rg::GatherOptions::Read::Gathered;
     go.unbiased = this->UnbiasedProbability;
     go.controlTerms = this->ControlTerms;
     go.indirectSamples = this->IndirectSamples;
@@ -218,7 +219,7 @@ void vtkRGGather::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MisHemisphere: " << this->MisHemisphere << "\n"
      << indent << "Bounces: " << this->Bounces << "\n"
      << indent << "NearFactor: " << this->NearFactor << "\n"
-     << indent << "Read: " << (this->Read ? "linear" : "flat") << "\n"
+     << indent << "Read: " << (this->Read == 0 ? "flat" : this->Read == 1 ? "linear" : "gathered") << "\n"
      << indent << "UnbiasedProbability: " << this->UnbiasedProbability << "\n"
      << indent << "ControlTerms: " << this->ControlTerms << "\n"
      << indent << "IndirectSamples: " << this->IndirectSamples << "\n"

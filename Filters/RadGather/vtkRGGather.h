@@ -162,8 +162,9 @@ public:
   vtkGetMacro(NearFactor, double);
   /// nee: how a hemisphere hit reads the radiosity solution on its leaf: 0 the leaf's average
   /// (flat), 1 the average plus a limited linear term through its corners, which integrates to
-  /// 0 over the leaf (linear, the default).
-  vtkSetClampMacro(Read, int, 0, 1);
+  /// 0 over the leaf, the corners from the neighbouring leaves (linear), 2 the same with the
+  /// corners from a point gather over the leaf's links (gathered, the default).
+  vtkSetClampMacro(Read, int, 0, 2);
   vtkGetMacro(Read, int);
   /// nee: probability that a hit continues the path instead of reading the radiosity
   /// solution, which then serves as a control variate: the image converges to the
@@ -245,7 +246,7 @@ protected:
   double MisHemisphere = 0.5;
   int Bounces = 1;
   double NearFactor = 0.0;
-  int Read = 1;
+  int Read = 2;
   double UnbiasedProbability = 0.0;
   int ControlTerms = 0;
   int IndirectSamples = 4;

@@ -16,7 +16,7 @@ STYLE = {
     "nee": dict(color="tab:blue", marker="o", lw=2),
     "nee plain": dict(color="tab:cyan", marker="o", ls="--"),
     "nee M1": dict(color="tab:blue", marker=".", ls=":"),
-    "nee flat": dict(color="tab:olive", marker="o", ls=":"),
+    "nee linear": dict(color="tab:olive", marker="o", ls=":"),
     "nee K2": dict(color="tab:blue", marker="s", ls="--"),
     "nee K3": dict(color="navy", marker="^", ls=":"),
     "nee unbiased": dict(color="darkgreen", marker="*", ls="-."),
@@ -300,7 +300,7 @@ def update_readme(J, out, src):
          "| scene | setting | 64 spp: rel. RMSE | mean/ref | worst 1% share | time | time to 2% | time to 1% |",
          "|---|---|---|---|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee flat", "nee M1", "nee plain", "nee K2", "nee K3", "nee unbiased", "mis", "links B",
+        for label in ("nee", "nee linear", "nee M1", "nee plain", "nee K2", "nee K3", "nee unbiased", "mis", "links B",
                       "mitsuba"):
             pts = S["mitsuba"] if label == "mitsuba" else S["gather"].get(label, [])
             p = next((q for q in pts if q["spp"] == 64), None)
@@ -318,7 +318,7 @@ def update_readme(J, out, src):
           "`nee plain`'s runs at 64 and 256 spp, over `nee plain`'s:", "",
           "| scene | setting | at 64 spp's time | at 256 spp's time |", "|---|---|---|---|"]
     for name, S in J["scenes"].items():
-        for label in ("nee", "nee flat", "nee M1", "mis"):
+        for label in ("nee", "nee linear", "nee M1", "mis"):
             r = {q["spp"]: q for q in metrics.equal_time_mse(S, label)}
             if not r:
                 continue

@@ -45,8 +45,8 @@ GATHER = [
     # the paper's NEE: the cosine hemisphere, one sample of it per gather sample, reading each
     # element's average
     ("nee plain", ["--estimator", "nee", "--guide", "0", "--indirect-samples", "1", "--read", "flat"], 256),
-    # the default before 2026-12-22 (evening): reading each element's average
-    ("nee flat", ["--estimator", "nee", "--read", "flat"], 256),
+    # the default before 2026-12-23: the linear read with the neighbours' corner values
+    ("nee linear", ["--estimator", "nee", "--read", "linear"], 256),
     # the default before 2026-12-22: guided, one hemisphere sample per gather sample
     ("nee M1", ["--estimator", "nee", "--indirect-samples", "1"], 256),
     ("nee K2", ["--estimator", "nee", "--bounces", "2"], 256),
