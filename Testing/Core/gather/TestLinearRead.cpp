@@ -10,6 +10,7 @@
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -37,6 +38,25 @@ struct LampOverFloor {
   }
   double exact(const Vec3& y) const { return rho * formFactorPointPolygon(y, Vec3(0, 1, 0), lamp); }
 };
+
+// Leaf i's read: at its area centroid the leaf's average (so its integral over the leaf is the
+// average's), and at every corner between the least and the greatest of the average and the
+// corner values it was fitted to (the limiter: never negative, never overshooting).
+void expectIntegralAndLimits(const GatherKernel& read, const std::vector<std::array<RGB, 4>>& corner,
+                             const Element& e, size_t i) {
+  const RGB avg = read.indirectRadiance(int(i));
+  EXPECT_NEAR(read.indirectAt(int(i), e.poly.centroid()).r, avg.r, 1e-12 * (1 + avg.r)) << "leaf " << i;
+  double lo = avg.r, hi = avg.r;
+  for (int k = 0; k < e.poly.n; ++k) {
+    lo = std::min(lo, corner[i][size_t(k)].r);
+    hi = std::max(hi, corner[i][size_t(k)].r);
+  }
+  for (int k = 0; k < e.poly.n; ++k) {
+    const double v = read.indirectAt(int(i), e.poly.v[size_t(k)]).r;
+    EXPECT_GE(v, lo - 1e-12 * (1 + hi)) << "leaf " << i << " corner " << k;
+    EXPECT_LE(v, hi + 1e-12 * (1 + hi)) << "leaf " << i << " corner " << k;
+  }
+}
 }  // namespace
 
 // Over 4,000 uniform points of the floor's leaves (seed 5): the flat read's RMS error against the
@@ -68,19 +88,7 @@ TEST(LinearRead, FollowsTheRadianceWithinALeafAndKeepsItsIntegral) {
     leaves.push_back(int(i));
     area += el[i].area;
     cum.push_back(area);
-    const RGB avg = flat.indirectRadiance(int(i));
-    const RGB atCentre = linear.indirectAt(int(i), el[i].poly.centroid());
-    EXPECT_NEAR(atCentre.r, avg.r, 1e-12 * (1 + avg.r)) << "leaf " << i;
-    double lo = avg.r, hi = avg.r;
-    for (int k = 0; k < el[i].poly.n; ++k) {
-      lo = std::min(lo, corner[i][size_t(k)].r);
-      hi = std::max(hi, corner[i][size_t(k)].r);
-    }
-    for (int k = 0; k < el[i].poly.n; ++k) {
-      const double v = linear.indirectAt(int(i), el[i].poly.v[size_t(k)]).r;
-      EXPECT_GE(v, lo - 1e-12 * (1 + hi)) << "leaf " << i << " corner " << k;
-      EXPECT_LE(v, hi + 1e-12 * (1 + hi)) << "leaf " << i << " corner " << k;
-    }
+    expectIntegralAndLimits(linear, corner, el[i], i);
   }
   ASSERT_GT(leaves.size(), 100u);  // refined under the lamp
   std::mt19937_64 rng(5);
@@ -172,18 +180,7 @@ TEST(LinearRead, GatheredCornersFollowACreaseAndAShadow) {
     leaves.push_back(int(i));
     area += el[i].area;
     cum.push_back(area);
-    const RGB avg = flat.indirectRadiance(int(i));
-    EXPECT_NEAR(gathered.indirectAt(int(i), el[i].poly.centroid()).r, avg.r, 1e-12 * (1 + avg.r)) << "leaf " << i;
-    double lo = avg.r, hi = avg.r;
-    for (int k = 0; k < el[i].poly.n; ++k) {
-      lo = std::min(lo, corner[i][size_t(k)].r);
-      hi = std::max(hi, corner[i][size_t(k)].r);
-    }
-    for (int k = 0; k < el[i].poly.n; ++k) {
-      const double v = gathered.indirectAt(int(i), el[i].poly.v[size_t(k)]).r;
-      EXPECT_GE(v, lo - 1e-12 * (1 + hi)) << "leaf " << i << " corner " << k;
-      EXPECT_LE(v, hi + 1e-12 * (1 + hi)) << "leaf " << i << " corner " << k;
-    }
+    expectIntegralAndLimits(gathered, corner, el[i], i);
   }
   ASSERT_GT(leaves.size(), 100u);
   std::mt19937_64 rng(9);
