@@ -17,6 +17,7 @@ set(RG_CORE_SOURCES
   radiosity/Radiosity.cpp
   radiosity/Linking.cpp
   radiosity/Closure.cpp
+  radiosity/SourceDetail.cpp
   radiosity/Solution.cpp
   radiosity/Cluster.cpp
   io/VtpWriter.cpp

@@ -88,6 +88,13 @@ template <class V> void visitOptions(RadiosityOptions& o, V& v) {
                       "(on), or never (off)"},
            o.refineOccluded,
            std::vector<std::pair<std::string, RefineOccluded>>{{"off", RefineOccluded::Off}, {"on", RefineOccluded::On}});
+  using SourceDetail = RadiosityOptions::SourceDetail;
+  v.choice(OptionInfo{"source-detail", "SourceDetail",
+                      "after the solve, links read a subdivided source's radiance as its parts' average weighted by "
+                      "their point form factors from the receiver (on), not its area average (off), and the system is "
+                      "solved again"},
+           o.sourceDetail,
+           std::vector<std::pair<std::string, SourceDetail>>{{"off", SourceDetail::Off}, {"on", SourceDetail::On}});
   v.number(OptionInfo{"tol", "Tolerance", "estimated relative error of the total power left to stop at", 0, 1, true}, o.tolerance);
   v.number(OptionInfo{"seed", "Seed", "random seed (the solve's and the gather's)", 0, 2147483647}, o.seed);
   v.number(OptionInfo{"threads", "Threads", "worker threads (0: all cores)", 0, 1024}, o.threads);

@@ -54,6 +54,11 @@ std::string summaryText(const SolveReport& r) {
                   s.timeClosure);
     o << buf;
   }
+  if (s.timeSourceDetail > 0) {
+    std::snprintf(buf, sizeof buf, "  detail    the sources' detail changed the total power by %+.3f%%, %.3f s\n",
+                  100 * s.sourceDetailChange, s.timeSourceDetail);
+    o << buf;
+  }
   std::snprintf(buf, sizeof buf, "  power     emitted %.6g W, total radiant exitance %.6g W%s\n",
                 s.emittedPower, s.totalPower,
                 s.hasEmitter ? "" : "  (no emitter: the solution is black)");
@@ -107,6 +112,8 @@ std::string statsJson(const SolveReport& r) {
                     {"closure_min", s.closureMin},
                     {"closure_max", s.closureMax},
                     {"time_closure_s", s.timeClosure},
+                    {"time_source_detail_s", s.timeSourceDetail},
+                    {"source_detail_power_change", s.sourceDetailChange},
                     {"shadow_rays", s.shadowRays},
                     {"form_factors", s.formFactors},
                     {"emitted_power_W", s.emittedPower},
@@ -126,6 +133,7 @@ std::string statsJson(const SolveReport& r) {
                                        : (o.clustering == RadiosityOptions::Clustering::Off ? "off" : "auto")},
                     {"closure", o.closure == RadiosityOptions::Closure::On ? "on" : "off"},
                     {"refine_occluded", o.refineOccluded == RadiosityOptions::RefineOccluded::On ? "on" : "off"},
+                    {"source_detail", o.sourceDetail == RadiosityOptions::SourceDetail::On ? "on" : "off"},
                     {"partial_refine", o.partialRefine},
                     {"cluster_oracle", o.clusterOracle == RadiosityOptions::ClusterOracle::Max ? "max" : "deviation"},
                     {"min_area_rel", o.minAreaRel},

@@ -112,17 +112,19 @@ RGB RadiositySolver::pushPull(int e, const RGB& down, const RGB& downE, const RG
   return sum;
 }
 
-RGB RadiositySolver::leafGather(int e) const {
+RGB RadiositySolver::leafGather(int e) const { return leafGather(e, false) + leafGather(e, true); }
+
+RGB RadiositySolver::leafGather(int e, bool emitters) const {
   const auto& el = sol_.elements_;
   RGB r(0.0), em(0.0), c(0.0);
   for (int a = e; a >= 0; a = el[size_t(a)].parent) {
     const RGB lc = linCluster_.empty() ? RGB(0.0) : linCluster_[size_t(a)];
-    const RGB le = linEmit_.empty() ? RGB(0.0) : linEmit_[size_t(a)];
+    const RGB le = linEmit_[size_t(a)];
     r += el[size_t(a)].Lin - lc - le;
     em += le;
     c += lc;
   }
-  return r * closureScale(e, false) + em * closureScale(e, true) + c;
+  return emitters ? em * closureScale(e, true) : r * closureScale(e, false) + c;
 }
 
 double RadiositySolver::patchPower() const {
@@ -135,8 +137,7 @@ void RadiositySolver::sweep() {
   const int ne = static_cast<int>(sol_.elements_.size());
   if (!sol_.clustered()) linCluster_.clear();
   else if (linCluster_.size() != size_t(ne)) linCluster_.assign(size_t(ne), RGB(0.0));
-  if (closureE_.empty()) linEmit_.clear();  // (only the emitters' scale needs the split)
-  else if (linEmit_.size() != size_t(ne)) linEmit_.assign(size_t(ne), RGB(0.0));
+  if (linEmit_.size() != size_t(ne)) linEmit_.assign(size_t(ne), RGB(0.0));
   tbb::parallel_for(0, ne, [&](int e) {
     RGB g(0.0), ge(0.0), gc(0.0);
     const Vec3 centroid = sol_.clustered() ? sol_.sourceCentroid(e) : Vec3(0.0);
@@ -149,9 +150,13 @@ void RadiositySolver::sweep() {
         (src.Le.maxc() > 0 ? ge : g) += src.L * l.transport();
       }
     }
+    if (!detailR_.empty()) {
+      g += detailR_[size_t(e)];
+      ge += detailE_[size_t(e)];
+    }
     sol_.elements_[e].Lin = g + ge + gc;
     if (!linCluster_.empty()) linCluster_[size_t(e)] = gc;
-    if (!linEmit_.empty()) linEmit_[size_t(e)] = ge;
+    linEmit_[size_t(e)] = ge;
   });
   if (sol_.clusterReceiverLinks() > 0) {
     sol_.gatherClusterReceivers(perPatch_);
@@ -199,17 +204,9 @@ std::string RadiositySolver::divergenceMessage(double power, double most, int sw
   return msg;
 }
 
-// Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
-// coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
-// q -> rho_max in a closed scene. The last change alone says little when q is near 1 (with
-// rho = 0.999 a change of 1e-5 leaves an error of 1e-2), so:
-//  - the error left is estimated from the geometric tail, change / (1 - q), with q measured from
-//    the last two changes; the solve stops when that estimate is below the tolerance;
-//  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
-//    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
-//    a uniform furnace), and the sweeps go on from there.
-void RadiositySolver::solveSystem(double tol, bool last) {
-  sol_.buildIndex();
+// What a solve over new links needs first: the closure scales (RadiosityOptions::closure) and
+// the patches' exposure.
+void RadiositySolver::prepareSolve(bool last) {
   if (!last && steerClosure_ && closurePieces() > opt_.steerClosurePieces) {
     // Past this much work the steering solves go without the correction (the oracle needs no
     // more) and the last one evaluates it afresh, once per pair, keeping nothing.
@@ -233,6 +230,20 @@ void RadiositySolver::solveSystem(double tol, bool last) {
     }
     sol_.exposure_ = std::move(e);
   }
+}
+
+// Jacobi sweeps L <- Le + rho * gather(L), with push-pull. Started from below (L = Le, or a
+// coarser solution), the sweeps raise L by changes that shrink by a factor q per sweep,
+// q -> rho_max in a closed scene. The last change alone says little when q is near 1 (with
+// rho = 0.999 a change of 1e-5 leaves an error of 1e-2), so:
+//  - the error left is estimated from the geometric tail, change / (1 - q), with q measured from
+//    the last two changes; the solve stops when that estimate is below the tolerance;
+//  - when q is steady and above 0.7, the slowest mode is extrapolated to its limit at once:
+//    L += (L - L_before) * q / (1 - q) (Aitken's delta-squared step on every element, exact for
+//    a uniform furnace), and the sweeps go on from there.
+void RadiositySolver::solveSystem(double tol, bool last, bool keepClosure) {
+  sol_.buildIndex();
+  if (!keepClosure) prepareSolve(last);
   sol_.pullClusters();
   auto& el = sol_.elements_;
   std::vector<RGB> before(el.size());
@@ -319,6 +330,19 @@ void RadiositySolver::solve() {
     t = Clock::now();
     solveSystem(opt_.tolerance, true);
     stats_.timeSolve += since(t);
+    // (Only from a converged radiance: a solve held to a few sweeps, maxIterations, stays so.)
+    if (opt_.sourceDetail == RadiosityOptions::SourceDetail::On && stats_.converged) {
+      for (int round = 0; round < opt_.sourceDetailRounds; ++round) {
+        const double before = stats_.totalPower;
+        t = Clock::now();
+        computeSourceDetail();
+        stats_.timeSourceDetail += since(t);
+        t = Clock::now();
+        solveSystem(opt_.tolerance, true, true);
+        stats_.timeSolve += since(t);
+        if (round == 0 && before > 0) stats_.sourceDetailChange = stats_.totalPower / before - 1;
+      }
+    }
     sol_.buildIndex();
     if (sol_.clustered()) sol_.updateClusterDeviation();  // current for the solution's users
     std::vector<OwnFormFactors>().swap(ownFF_);

@@ -96,6 +96,25 @@ struct RadiosityOptions {
   /// blocked rays (Laplace's rule of succession), so a large pair is split and its sub-pairs
   /// tested again. Off: never refined, as before 2026-12-22.
   enum class RefineOccluded { Off, On } refineOccluded = RefineOccluded::On;
+  /// Source detail. A link carries its source's area-average radiance, but its receiver sees the
+  /// source's parts through a kernel that is largest on the nearest (a ceiling leaf gathering from
+  /// a wall weighs the wall's top, by the crease, most), and where the radiance over the source
+  /// varies with the kernel the average is off, one way: on the Cornell box the leaves gathered
+  /// 0.63% less from reflecting sources than rays gather from the same solution's leaves, and
+  /// every one-bounce image was 0.37% darker than Mitsuba's. On: after the last solve, each
+  /// element-source link whose source is subdivided reads the source's radiance as the average
+  /// of its parts weighted by their point form factors from the receiver's centroid (Lambert's
+  /// formula, unoccluded; down to the leaves, a part beyond kSourceDetailFar of its radii counting
+  /// whole); the difference times the link's transport is kept per receiver, and the system is
+  /// solved again from its radiance, sourceDetailRounds times (a second round, the detail re-read
+  /// from the new radiance, moved that ratio by 5e-5). Off: the average, as before 2026-12-24.
+  /// Only after a converged solve.
+  enum class SourceDetail { Off, On } sourceDetail = SourceDetail::On;
+  static constexpr double kSourceDetailFar = 16;
+  /// A link whose detail would pass this share of its source's radiance keeps the average
+  /// (radiosity/SourceDetail.cpp says why).
+  static constexpr double kSourceDetailTrust = 0.25;
+  int sourceDetailRounds = 1;
   /// The solves between refinement passes apply the closure correction while its work (over the
   /// leaves below the patches, the element-source links of the leaf and its ancestors) is at most
   /// this; past it only the last solve does, evaluating each (leaf, source) pair once and keeping
@@ -133,6 +152,9 @@ struct RadiosityStats {
   /// its range over the leaves (what the closure correction, if on, divides out).
   double closureMin = 1, closureMax = 1;
   double timeClosure = 0;  ///< seconds spent computing the leaves' own closure
+  double timeSourceDetail = 0;  ///< seconds spent reading the sources' detail (not its solves)
+  /// The total power's relative change from the sources' detail, in its first round.
+  double sourceDetailChange = 0;
   bool converged = false;
   bool hasEmitter = false;
   double timeInitialLinks = 0, timeRefine = 0, timeSolve = 0, timeTotal = 0;
@@ -168,6 +190,9 @@ public:
   /// What leaf e gathers in the last sweep, with the closure scales applied: its ancestors' and
   /// its own Lin, so that L = Le + rho * leafGather(e) (for tests of the push-pull identity).
   RGB leafGather(int e) const;
+  /// The part of leafGather(e) from emitting element sources (`emitters`), or from the others
+  /// and from clusters.
+  RGB leafGather(int e, bool emitters) const;
   /// One gather + push-pull sweep over the current links (exposed for tests).
   void sweep();              ///< one Jacobi gather + push-pull; updates stats_.totalPower
   double patchPower() const;  ///< sum over patches of pi L A (channels summed)
@@ -209,7 +234,12 @@ private:
   /// Jacobi sweeps until the estimated relative error of the total power left is below tol. A
   /// steering solve (not `last`) runs with the closure correction while steerClosure_, else
   /// without; the last one always with it.
-  void solveSystem(double tol, bool last);
+  /// keepClosure: the closure scales and exposures of the solve before hold (only the sources'
+  /// detail changed).
+  void solveSystem(double tol, bool last, bool keepClosure = false);
+  void prepareSolve(bool last);
+  /// detailR_ and detailE_ from the current radiance (RadiosityOptions::sourceDetail).
+  void computeSourceDetail();
   bool report(double f, const char* phase);
   double lastFraction_ = 0;          ///< the last report's, repeated between blocks of work
   const char* lastPhase_ = "radiosity";
@@ -227,6 +257,9 @@ private:
   /// Per element (leaves): own closure over hierarchical, for non-emitting and emitting element
   /// sources (empty: 1).
   std::vector<double> closureR_, closureE_;
+  /// Per element (receivers), what source detail adds to its gather from non-emitting and from
+  /// emitting element sources (RadiosityOptions::sourceDetail; empty: nothing).
+  std::vector<RGB> detailR_, detailE_;
   /// Per element, the unoccluded form factors computeClosure evaluated on it, by source (a patch
   /// p as p, a piece of a patch, element s, as -1 - s), sorted: they depend on geometry alone,
   /// and a leaf keeps its sources' patches through later solves, so each pair is evaluated once

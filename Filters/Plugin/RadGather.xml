@@ -161,6 +161,17 @@
         missed may pass light. On: they are refined by the oracle as if their visibility were
         1/(rays + 2), and their sub-pairs tested again. Off: never refined.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SourceDetail" label="Source Detail" command="SetSourceDetail"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="On"/>
+        </EnumerationDomain>
+        <Documentation>A link carries its source's average radiance, but its receiver weighs the
+        source's nearest parts most. On: after the solve, each link reads a subdivided source's
+        radiance as its parts' average weighted by their point form factors from the receiver,
+        and the system is solved again. Off: the average.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="PartialRefine" label="Partly Visible Cluster Refinement"
                             command="SetPartialRefine" number_of_elements="1" default_values="16">
         <DoubleRangeDomain name="range" min="1" max="1e6"/>

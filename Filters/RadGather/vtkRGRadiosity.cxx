@@ -50,6 +50,8 @@ int vtkRGRadiosity::RequestData(vtkInformation*, vtkInformationVector** in, vtkI
     opt.closure = this->Closure == CLOSURE_OFF ? rg::RadiosityOptions::Closure::Off : rg::RadiosityOptions::Closure::On;
     opt.refineOccluded = this->RefineOccluded ? rg::RadiosityOptions::RefineOccluded::On
                                               : rg::RadiosityOptions::RefineOccluded::Off;
+    opt.sourceDetail =
+      this->SourceDetail ? rg::RadiosityOptions::SourceDetail::On : rg::RadiosityOptions::SourceDetail::Off;
     opt.minAreaRel = this->MinArea;
     opt.tolerance = this->Tolerance;
     opt.seed = static_cast<uint64_t>(this->Seed);
@@ -112,6 +114,7 @@ void vtkRGRadiosity::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Clustering: " << this->Clustering << "\n"
      << indent << "Closure: " << (this->Closure == CLOSURE_OFF ? "off" : "on") << "\n"
      << indent << "RefineOccluded: " << (this->RefineOccluded ? "on" : "off") << "\n"
+     << indent << "SourceDetail: " << (this->SourceDetail ? "on" : "off") << "\n"
      << indent << "MinArea: " << this->MinArea << "\n"
      << indent << "Tolerance: " << this->Tolerance << "\n"
      << indent << "Seed: " << this->Seed << "\n"

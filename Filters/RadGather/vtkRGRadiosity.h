@@ -82,6 +82,11 @@ public:
   /// is found on their sub-pairs; 0 never refines them.
   vtkSetClampMacro(RefineOccluded, int, 0, 1);
   vtkGetMacro(RefineOccluded, int);
+  /// Source detail (rg::RadiosityOptions::sourceDetail): 1 (default) re-solves with each link
+  /// reading a subdivided source's radiance as its parts' average weighted by their point form
+  /// factors from the receiver; 0 keeps the source's area average.
+  vtkSetClampMacro(SourceDetail, int, 0, 1);
+  vtkGetMacro(SourceDetail, int);
   ///@}
 
   ///@{
@@ -148,6 +153,7 @@ protected:
   int Clustering = CLUSTERING_AUTO;
   int Closure = CLOSURE_ON;
   int RefineOccluded = 1;
+  int SourceDetail = 1;
   double MinArea = 1e-5;
   double Tolerance = 1e-5;
   int Seed = 1;

@@ -19,6 +19,7 @@ add_executable(RadGatherCoreTests
   radiosity/TestLights.cpp
   radiosity/TestContact.cpp
   radiosity/TestShaft.cpp
+  radiosity/TestSourceDetail.cpp
   gather/TestGather.cpp
   gather/TestLinearRead.cpp
   io/TestImage.cpp

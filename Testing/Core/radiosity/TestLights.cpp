@@ -57,6 +57,7 @@ Balance solveAndCheck(const Scene& scene, const char* what) {
   if (getenv("RG_CLOSURE_OFF")) o.closure = RadiosityOptions::Closure::Off;
   if (getenv("RG_EPS")) o.eps = atof(getenv("RG_EPS"));
   if (getenv("RG_QUAD")) o.quadOrder = atoi(getenv("RG_QUAD"));
+  if (getenv("RG_SOURCE_DETAIL_OFF")) o.sourceDetail = RadiosityOptions::SourceDetail::Off;
   RadiositySolver s(mesh, o);
   s.solve();
   EXPECT_TRUE(s.stats().converged) << what;
