@@ -16,8 +16,7 @@ DirectLight::DirectLight(const GatherKernel& k, int neeSumLimit, double areaBeyo
       Shape& sh = shapes_.emplace_back();
       const Polygon& poly = el[p].poly;
       sh.centroid = poly.centroid();
-      double r2 = 0;
-      for (int v = 0; v < poly.n; ++v) r2 = std::max(r2, glm::dot(poly.v[v] - sh.centroid, poly.v[v] - sh.centroid));
+      const double r2 = poly.radius2About(sh.centroid);
       sh.far2 = areaBeyond > 0 ? areaBeyond * areaBeyond * r2 : std::numeric_limits<double>::infinity();
       sh.firstTriangle = k.firstTriangle(p);
       if (poly.n == 4) {

@@ -115,8 +115,7 @@ void GatherKernel::pointIrradiance(int leaf, const Vec3* x, int m, int rays, uin
       // The source's centroid and radius: from afar (8 radii) its projected solid angle is
       // A cos cos / r^2 within 1.6%, the same at every point of a leaf to far better.
       const Vec3 cs = src.poly.centroid();
-      double rad2 = 0;
-      for (int v = 0; v < src.poly.n; ++v) rad2 = std::max(rad2, glm::dot(src.poly.v[size_t(v)] - cs, src.poly.v[size_t(v)] - cs));
+      const double rad2 = src.poly.radius2About(cs);
       // A partly visible emitter: its visibility at each point from k x k rays to a jittered
       // grid on it, weighted by the kernel (the shadow edges inside the leaf are where its
       // L - Le varies most); other links keep the solver's visibility.

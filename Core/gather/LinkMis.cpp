@@ -62,9 +62,7 @@ private:
     Vec3 m(0.0);
     for (int i = 0; i < q.n; ++i) m += q.v[size_t(i)];
     m /= double(q.n);
-    double r2 = 0;
-    for (int i = 0; i < q.n; ++i) r2 = std::max(r2, glm::dot(q.v[size_t(i)] - m, q.v[size_t(i)] - m));
-    return glm::dot(x - m, x - m) > far2_ * r2;
+    return glm::dot(x - m, x - m) > far2_ * q.radius2About(m);
   }
 
   // The link strategy's density of the direction to y (on the leaf `leaf`, seen at the cosine

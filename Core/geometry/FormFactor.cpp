@@ -112,11 +112,7 @@ double distanceToPolygon(const Vec3& x, const Polygon& p) {
 } // namespace
 
 namespace {
-double radiusAbout(const Polygon& r, const Vec3& c) {
-  double r2 = 0;
-  for (int i = 0; i < r.n; ++i) r2 = std::max(r2, glm::dot(r.v[size_t(i)] - c, r.v[size_t(i)] - c));
-  return std::sqrt(r2);
-}
+double radiusAbout(const Polygon& r, const Vec3& c) { return std::sqrt(r.radius2About(c)); }
 int nearOrder(int order) { return std::min(8, order + 3); }
 }  // namespace
 
@@ -135,7 +131,7 @@ ReceiverFormFactors::ReceiverFormFactors(const Polygon& r, int order)
 }
 
 PreparedSource::PreparedSource(const Polygon& p) : poly(&p), front(p) {
-  for (int k = 0; k < p.n; ++k) radius = std::max(radius, glm::length(p.v[size_t(k)] - front.centre));
+  radius = std::sqrt(p.radius2About(front.centre));
 }
 
 double ReceiverFormFactors::ratio(const Polygon& s) const {

@@ -3,6 +3,7 @@
 // form factors and solid angles cancel badly in float.
 #include <glm/vec3.hpp>
 #include <glm/geometric.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -45,6 +46,13 @@ struct Polygon {
   Vec3 normal() const;       ///< unit normal (Newell's method)
   double area() const;
   Vec3 centroid() const;     ///< area centroid
+  /// The largest squared distance from c to a vertex (the squared radius of the smallest sphere
+  /// about c that holds the polygon).
+  double radius2About(const Vec3& c) const {
+    double r2 = 0;
+    for (int k = 0; k < n; ++k) r2 = std::max(r2, glm::dot(v[size_t(k)] - c, v[size_t(k)] - c));
+    return r2;
+  }
   /// Map (s,t) in [0,1)^2 to a point, uniform in area (triangles: square-to-triangle;
   /// convex quads: split into two triangles chosen by area).
   Vec3 sampleUniform(double s, double t) const;

@@ -5,19 +5,10 @@
 #include "geometry/FormFactor.h"
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <algorithm>
-#include <vector>
 #include <cmath>
+#include <vector>
 
 namespace rg {
-
-namespace {
-double radiusAbout(const Polygon& p, const Vec3& c) {
-  double r2 = 0;
-  for (int k = 0; k < p.n; ++k) r2 = std::max(r2, glm::dot(p.v[size_t(k)] - c, p.v[size_t(k)] - c));
-  return std::sqrt(r2);
-}
-}  // namespace
 
 // For each element receiver e and each of its links from a subdivided element source s: the
 // source's radiance as e's centroid sees it, the average of s's parts weighted by their point
@@ -61,7 +52,7 @@ void RadiositySolver::computeSourceDetail() {
           stack.pop_back();
           if (q.firstChild >= 0) {
             const Vec3 c = q.poly.centroid();
-            if (glm::length(c - x) < far * radiusAbout(q.poly, c)) {
+            if (glm::dot(c - x, c - x) < far * far * q.poly.radius2About(c)) {
               for (int k = 0; k < 4; ++k) stack.push_back(q.firstChild + k);
               continue;
             }
