@@ -119,7 +119,7 @@ RGB RadiositySolver::leafGather(int e, bool emitters) const {
   RGB r(0.0), em(0.0), c(0.0);
   for (int a = e; a >= 0; a = el[size_t(a)].parent) {
     const RGB lc = linCluster_.empty() ? RGB(0.0) : linCluster_[size_t(a)];
-    const RGB le = linEmit_[size_t(a)];
+    const RGB le = linEmit_.empty() ? RGB(0.0) : linEmit_[size_t(a)];
     r += el[size_t(a)].Lin - lc - le;
     em += le;
     c += lc;
@@ -332,16 +332,14 @@ void RadiositySolver::solve() {
     stats_.timeSolve += since(t);
     // (Only from a converged radiance: a solve held to a few sweeps, maxIterations, stays so.)
     if (opt_.sourceDetail == RadiosityOptions::SourceDetail::On && stats_.converged) {
-      for (int round = 0; round < opt_.sourceDetailRounds; ++round) {
-        const double before = stats_.totalPower;
-        t = Clock::now();
-        computeSourceDetail();
-        stats_.timeSourceDetail += since(t);
-        t = Clock::now();
-        solveSystem(opt_.tolerance, true, true);
-        stats_.timeSolve += since(t);
-        if (round == 0 && before > 0) stats_.sourceDetailChange = stats_.totalPower / before - 1;
-      }
+      const double before = stats_.totalPower;
+      t = Clock::now();
+      computeSourceDetail();
+      stats_.timeSourceDetail = since(t);
+      t = Clock::now();
+      solveSystem(opt_.tolerance, true, true);
+      stats_.timeSolve += since(t);
+      if (before > 0) stats_.sourceDetailChange = stats_.totalPower / before - 1;
     }
     sol_.buildIndex();
     if (sol_.clustered()) sol_.updateClusterDeviation();  // current for the solution's users

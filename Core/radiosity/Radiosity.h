@@ -100,21 +100,20 @@ struct RadiosityOptions {
   /// source's parts through a kernel that is largest on the nearest (a ceiling leaf gathering from
   /// a wall weighs the wall's top, by the crease, most), and where the radiance over the source
   /// varies with the kernel the average is off, one way: on the Cornell box the leaves gathered
-  /// 0.63% less from reflecting sources than rays gather from the same solution's leaves, and
+  /// 0.57-0.63% less from reflecting sources than rays gather from the same solution's leaves, and
   /// every one-bounce image was 0.37% darker than Mitsuba's. On: after the last solve, each
   /// element-source link whose source is subdivided reads the source's radiance as the average
   /// of its parts weighted by their point form factors from the receiver's centroid (Lambert's
   /// formula, unoccluded; down to the leaves, a part beyond kSourceDetailFar of its radii counting
   /// whole); the difference times the link's transport is kept per receiver, and the system is
-  /// solved again from its radiance, sourceDetailRounds times (a second round, the detail re-read
-  /// from the new radiance, moved that ratio by 5e-5). Off: the average, as before 2026-12-24.
+  /// solved again from its radiance, once (a second round, the detail re-read from the new
+  /// radiance, moved that ratio by 5e-5). Off: the average, as before 2026-12-24.
   /// Only after a converged solve.
   enum class SourceDetail { Off, On } sourceDetail = SourceDetail::On;
   static constexpr double kSourceDetailFar = 16;
   /// A link whose detail would pass this share of its source's radiance keeps the average
   /// (radiosity/SourceDetail.cpp says why).
   static constexpr double kSourceDetailTrust = 0.25;
-  int sourceDetailRounds = 1;
   /// The solves between refinement passes apply the closure correction while its work (over the
   /// leaves below the patches, the element-source links of the leaf and its ancestors) is at most
   /// this; past it only the last solve does, evaluating each (leaf, source) pair once and keeping
@@ -153,7 +152,7 @@ struct RadiosityStats {
   double closureMin = 1, closureMax = 1;
   double timeClosure = 0;  ///< seconds spent computing the leaves' own closure
   double timeSourceDetail = 0;  ///< seconds spent reading the sources' detail (not its solves)
-  /// The total power's relative change from the sources' detail, in its first round.
+  /// The total power's relative change from the sources' detail.
   double sourceDetailChange = 0;
   bool converged = false;
   bool hasEmitter = false;

@@ -5,6 +5,7 @@
 #include "radiosity/Radiosity.h"
 #include "scene/Meshing.h"
 #include "geometry/RayScene.h"
+#include "sampling/Sampling.h"
 #include "TestScenes.h"
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
@@ -24,9 +25,9 @@ struct GatherRatio {
 // Over every leaf that does not emit: the links' gather from sources that do not emit
 // (leafGather, channels summed; the lamps' light is exact on its own and would swamp the rays'
 // variance) and a ray gather of the solution itself: from a 4 x 4 jittered grid of points on
-// the leaf, 256 cosine-distributed rays each, each reading the radiance of the leaf it hits on its
-// front side (0 on a back side, a miss or an emitter). Their area-weighted sums, and the ratio's standard error from the
-// per-leaf sample variances. The ray gather integrates the solution's piecewise-constant field
+// the leaf, 256 cosine-distributed rays each, each reading the radiance of the leaf it hits on
+// its front side (0 on a back side, a miss or an emitter). Their area-weighted sums, and the
+// ratio's standard error from the per-leaf sample variances. The ray gather integrates the solution's piecewise-constant field
 // exactly in expectation; what the links carry should equal it.
 GatherRatio linksOverRays(const RadiositySolver& s, uint64_t seed) {
   const auto& el = s.elements();
@@ -42,15 +43,15 @@ GatherRatio linksOverRays(const RadiositySolver& s, uint64_t seed) {
     std::mt19937_64 rng(seed * 1000003u + uint64_t(e));
     std::uniform_real_distribution<double> U(0, 1);
     const Vec3 n = leaf.normal;
-    const Vec3 t = glm::normalize(glm::cross(n, std::abs(n.x) > 0.5 ? Vec3(0, 1, 0) : Vec3(1, 0, 0)));
-    const Vec3 b = glm::cross(n, t);
+    Vec3 t, b;
+    makeFrame(n, t, b);
     double sum = 0, sum2 = 0;
     for (int a = 0; a < kGrid; ++a)
       for (int c = 0; c < kGrid; ++c) {
         const Vec3 x = leaf.poly.sampleUniform((a + U(rng)) / kGrid, (c + U(rng)) / kGrid);
         for (int k = 0; k < kDirs; ++k) {
-          const double r2 = U(rng), phi = 2 * kPi * U(rng), r = std::sqrt(r2);
-          const Vec3 w = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * std::sqrt(std::max(0.0, 1 - r2));
+          const Vec3 lw = sampleCosineHemisphere(U(rng), U(rng));
+          const Vec3 w = glm::normalize(t * lw.x + b * lw.y + n * lw.z);
           const RayScene::Hit h = rs.intersect(rs.spawn(x, n, w), w);
           double L = 0;
           if (h.prim >= 0 && glm::dot(el[size_t(h.prim)].normal, w) < 0 && el[size_t(h.prim)].Le.maxc() == 0)
@@ -76,9 +77,9 @@ GatherRatio linksOverRays(const RadiositySolver& s, uint64_t seed) {
 
 // On the Cornell box and the occluded room at the default eps, the links' gather over all leaves
 // is the rays' within 0.2% plus 4 standard errors (0.03% and 0.01%): 0.2% bounds what the detail
-// itself leaves (measured 2026-12-24: 0.99944 and 1.00185; weighing occlusion, with a ray to
+// itself leaves (measured 2026-12-24: 1.00004 and 1.00185; weighing occlusion, with a ray to
 // each part, moved them by under 0.02%, and never cutting the descent by 0.01%, so the room's
-// leftover is neither). Without the detail 0.99369 and 0.99715, which fail: that loss is what
+// leftover is neither). Without the detail 0.99429 and 0.99714, which fail: that loss is what
 // made every one-bounce image 0.37-0.41% darker than Mitsuba's.
 TEST(SourceDetail, LinksGatherWhatRaysGatherFromTheSameSolution) {
   using SD = RadiosityOptions::SourceDetail;
